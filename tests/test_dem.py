@@ -191,6 +191,71 @@ def test_same_run_twice_is_bitwise_identical(device):
     assert np.array_equal(fa, fb)
 
 
+def stacked(device, water, restitution, gap):
+    """Two equal squares one over the other: the upper floating level, the lower (fully
+    submerged, so buoyant) released `gap` below it."""
+    contact = ContactSettings(normal_stiffness_n_m=1e4, restitution=restitution)
+    return FloeDEM([[0.0, 0.0], [0.0, 0.0]], [0.0, 0.0], [4, 4], [0.2, 0.2], H, RHO_I,
+                   contact=contact, water=water, device=device, z=[Z_EQ, Z_EQ - H - gap])
+
+
+@pytest.mark.parametrize("device", DEVICES)
+def test_floe_rising_under_another_lifts_it_without_gaining_energy(device):
+    # Rafting: the floes' outlines overlap fully but their thickness ranges do not, so the
+    # contact is vertical, its depth growing from zero as the lower floe rises. Undamped
+    # (restitution 1, still water), the bounce must return the energy it took, to the
+    # shadow-energy error of the explicit step: 5 % of the impact's kinetic energy (1.5 %
+    # measured). Judged in the plane, the same contact is as deep as the floes are wide
+    # (0.28 m) and throws them apart sideways with 1e4 times that energy.
+    dem = stacked(device, STILL, 1.0, 0.01)
+    books, kinetic = [], []
+    for _ in range(60):
+        dem.step(int(round(0.005 / dem.dt)))
+        e = dem.energies()
+        books.append(e["kinetic_j"] + e["potential_j"] + e["elastic_j"])
+        kinetic.append(e["kinetic_j"])
+    assert max(kinetic) > 0.03                               # it did rise and strike
+    assert abs(books[-1] - books[0]) < 0.05 * max(kinetic)
+    assert np.abs(dem.v.numpy()[:, :2]).max() < 1e-9          # straight up, no sideways kick
+
+
+@pytest.mark.parametrize("device", DEVICES)
+def test_floes_that_start_deep_in_each_other_are_eased_apart_not_thrown(device):
+    # Two squares made 5 cm into each other (as floes tilted or pushed under can meet all
+    # at once): a 1e5 N/m spring at that depth would give each 0.5 k d^2 / m ~ 35 m2/s2,
+    # 6 m/s. The start depth is an offset that shrinks at 5 cm/s, so they part at about
+    # that speed (bound: 0.1 m/s) and are apart within 2 s.
+    contact = ContactSettings(normal_stiffness_n_m=1e5, friction_ice_ice=0.0)
+    width = 2 * 0.2 * math.cos(math.pi / 4)
+    dem = FloeDEM([[0.0, 0.0], [width - 0.05, 0.0]], [0.0, 0.0], [4, 4], [0.2, 0.2], H, RHO_I,
+                  contact=contact, device=device)
+    fastest = 0.0
+    for _ in range(40):
+        dem.step(int(round(0.05 / dem.dt)))
+        fastest = max(fastest, float(np.abs(dem.v.numpy()).max()))
+    assert fastest < 0.1
+    gap = np.diff(dem.x.numpy()[:, 0])[0] - width
+    assert gap > 0.0
+
+
+@pytest.mark.parametrize("device", DEVICES)
+def test_two_stacked_floes_float_at_the_hydrostatic_drafts(device):
+    # At rest the pair displaces its weight, 2 rho_i h: the lower floe is submerged and
+    # presses the upper one with its net buoyancy F = (rho_w - rho_i) g A h, so the upper
+    # floe's draft is (2 rho_i / rho_w - 1) h and the contact is compressed by F / k
+    # (0.38 mm). Means over the last 2 s of 10 s, damped by the water and the contact.
+    dem = stacked(device, WaterSettings(), 0.3, 0.001)
+    z = []
+    for _ in range(100):
+        dem.step(int(round(0.1 / dem.dt)))
+        z.append(dem.x.numpy()[:, 2].copy())
+    upper, lower = np.array(z[-20:]).T
+    draft = 0.5 * H - upper.mean()
+    assert draft == pytest.approx((2 * RHO_I / RHO_W - 1) * H, rel=0.01)
+    squeeze = (RHO_W - RHO_I) * G * 0.08 * H / 1e4   # a square of circumradius 0.2: 0.08 m2
+    assert (lower - upper).mean() == pytest.approx(-H + squeeze, abs=0.05 * squeeze)
+
+
 @pytest.mark.parametrize("device", DEVICES)
 def test_far_too_large_time_step_stops_with_the_floe_and_time(device):
     dem = FloeDEM([[0.0, 0.0], [0.3, 0.0]], [0.0, 0.0], [4, 4], [0.2, 0.2], H, RHO_I,

@@ -26,6 +26,8 @@ SAMPLES = 2 * MAX_OUTLINE  # body-contact samples per floe: outline points, top 
 F0 = wp.constant(wp.float64(0.0))
 F1 = wp.constant(wp.float64(1.0))
 HALF = wp.constant(wp.float64(0.5))
+# How fast a contact that started too deep is eased apart (see floe_forces), m/s
+OVERLAP_RECOVERY_M_S = wp.constant(wp.float64(0.05))
 
 
 @wp.struct
@@ -322,6 +324,29 @@ def advance_mesh(mesh_motion: wp.array(dtype=wp.vec3d), mesh_orientation: wp.arr
     mesh_orientation[0] = wp.normalize(q)
 
 
+@wp.struct
+class Faces:
+    bottom: wp.float64         # heights of a floe's two faces above a point of the plane, m
+    top: wp.float64
+    level: int                 # 0: tilted past 78 deg (a face is no height function there)
+
+
+@wp.func
+def face_heights(c: wp.vec3d, q: wp.quatd, h: wp.float64, p: wp.vec2d) -> Faces:
+    """Where the vertical through p meets the floe's faces n.(X - c) = +-h/2 (n its axis)."""
+    n = wp.quat_rotate(q, wp.vec3d(F0, F0, F1))
+    r = Faces()
+    if wp.abs(n[2]) < wp.float64(0.2):
+        return r
+    r.level = 1
+    s = -(n[0] * (p[0] - c[0]) + n[1] * (p[1] - c[1]))
+    z1 = c[2] + (s + HALF * h) / n[2]
+    z2 = c[2] + (s - HALF * h) / n[2]
+    r.bottom = wp.min(z1, z2)
+    r.top = wp.max(z1, z2)
+    return r
+
+
 @wp.kernel
 def floe_forces(
     x: wp.array(dtype=wp.vec3d), q: wp.array(dtype=wp.quatd), v: wp.array(dtype=wp.vec3d),
@@ -334,7 +359,9 @@ def floe_forces(
     grid: wp.uint64, query_radius: float,
     law: ContactLaw, water: Water, dt: wp.float64,
     nb_id_old: wp.array2d(dtype=wp.int32), nb_xi_old: wp.array2d(dtype=wp.vec3d),
+    nb_up_old: wp.array2d(dtype=wp.int32), nb_d0_old: wp.array2d(dtype=wp.float64),
     nb_id: wp.array2d(dtype=wp.int32), nb_xi: wp.array2d(dtype=wp.vec3d),
+    nb_up: wp.array2d(dtype=wp.int32), nb_d0: wp.array2d(dtype=wp.float64),
     # rigid bodies: planes (a point, the normal into the water side, a velocity)
     n_planes: int, plane_point: wp.array(dtype=wp.vec3d), plane_normal: wp.array(dtype=wp.vec3d),
     plane_velocity: wp.array(dtype=wp.vec3d),
@@ -431,8 +458,8 @@ def floe_forces(
         hj = thickness[j]
         z_lo = wp.max(xi_[2] - HALF * hi, xj[2] - HALF * hj)
         z_hi = wp.min(xi_[2] + HALF * hi, xj[2] + HALF * hj)
-        if z_hi <= z_lo:
-            continue
+        if z_hi - z_lo <= -HALF * (hi + hj):
+            continue               # a thickness or more apart: not even tilted can they meet
         a = wp.min(i, j)
         b = wp.max(i, j)
         xa = x[a]
@@ -441,8 +468,71 @@ def floe_forces(
                             wp.vec2d(xb[0], xb[1]), yaw_of(q[b]), int(n_sides[b]), radius[b])
         if pc.touching == 0:
             continue
-        zc = HALF * (z_lo + z_hi)
+        # The contact's direction: in the water plane (depth: the outlines' overlap) or
+        # vertical (rafting: one floe under the other; depth: the overlap of the lower
+        # floe's top face and the upper's bottom face where the footprints overlap). A new
+        # contact takes the shallower of the two (the least-penetration axis, as for boxes),
+        # so a floe pushed under its neighbour meets it gradually as it rises instead of at
+        # the full in-plane depth; a contact then keeps its direction while it lasts, so a
+        # jam whose soft springs overlap deeper than the ice is thick stays in the plane.
+        xi_prev = wp.vec3d(F0, F0, F0)
+        up_prev = int(-1)          # -1: not touching last step; 0: in the plane; 1: vertical
+        d0 = F0
+        for s in range(MAX_NEIGHBOURS):
+            if nb_id_old[i, s] == j:
+                xi_prev = nb_xi_old[i, s]
+                up_prev = nb_up_old[i, s]
+                d0 = nb_d0_old[i, s]
+        depth_plane = -F1          # not a contact in the plane unless the ranges overlap
+        if z_hi > z_lo:
+            depth_plane = pc.depth
+            if pc.count == 2:
+                depth_plane = wp.max(depth_plane, pc.depth2)
+        # the vertical contact acts where the footprints overlap: between the centres,
+        # nearer the smaller floe (the overlap's centroid for equal floes)
+        p_up = (wp.vec2d(xa[0], xa[1]) * radius[b] + wp.vec2d(xb[0], xb[1]) * radius[a]) / (
+            radius[a] + radius[b])
+        fa = face_heights(xa, q[a], thickness[a], p_up)
+        fb = face_heights(xb, q[b], thickness[b], p_up)
+        depth_up = -F1
+        nrm_up = wp.vec3d(F0, F0, F1)
+        zc_up = F0
+        if fa.level == 1 and fb.level == 1:
+            if xb[2] >= xa[2]:     # b above a: pushed up
+                depth_up = fa.top - fb.bottom
+                zc_up = HALF * (fa.top + fb.bottom)
+            else:
+                nrm_up = wp.vec3d(F0, F0, -F1)
+                depth_up = fb.top - fa.bottom
+                zc_up = HALF * (fb.top + fa.bottom)
+        up = up_prev
+        if up_prev == -1:
+            up = 0
+            if depth_up > F0 and (depth_plane <= F0 or depth_up < depth_plane):
+                up = 1
+        depth = depth_plane
+        if up == 1:
+            depth = depth_up
+        if depth <= F0:
+            continue
+        # A contact that starts deeper than the pair can close in one step (floes tilted
+        # or pushed under, whose simplified geometry meets all at once) would fire its
+        # spring at full depth. Its start depth beyond that is taken as an offset d0 that
+        # shrinks with the depth and at OVERLAP_RECOVERY_M_S, so the pair is eased apart
+        # instead of thrown (a numerical shortcut, rare: see docs/model-limits).
+        if up_prev == -1:
+            reach = dt * wp.float64(2.0) * (wp.length(v[b] - v[a]) + wp.length(w[a]) * radius[a]
+                                            + wp.length(w[b]) * radius[b])
+            d0 = wp.max(depth - reach, F0)
+        else:
+            d0 = wp.max(wp.min(d0, depth) - OVERLAP_RECOVERY_M_S * dt, F0)
+        count = pc.count
         nrm = wp.vec3d(pc.normal[0], pc.normal[1], F0)
+        zc = HALF * (z_lo + z_hi)
+        if up == 1:
+            count = 1
+            nrm = nrm_up
+            zc = zc_up
         m_eff = mass[a] * mass[b] / (mass[a] + mass[b])
         r_star = radius[a] * radius[b] / (radius[a] + radius[b])
         va = v[a]
@@ -450,7 +540,7 @@ def floe_forces(
         wa = w[a]
         wb = w[b]
         # Normal force at each manifold point, the stiffness shared between them.
-        share = F1 / wp.float64(pc.count)
+        share = F1 / wp.float64(count)
         f_pair = wp.vec3d(F0, F0, F0)
         tau_pair = wp.vec3d(F0, F0, F0)   # about floe i's centre
         elastic = F0
@@ -460,12 +550,17 @@ def floe_forces(
         centre = wp.vec3d(F0, F0, F0)
         loss_pair = wp.vec3d(F0, F0, F0)
         loss_tau_pair = wp.vec3d(F0, F0, F0)
-        for m in range(pc.count):
+        for m in range(count):
             p2 = pc.point
             dm = pc.depth
             if m == 1:
                 p2 = pc.point2
                 dm = pc.depth2
+            if up == 1:
+                p2 = p_up
+                dm = depth_up
+            depth_max = wp.max(depth_max, dm)   # the geometric depth, for `check`
+            dm = wp.max(dm - d0, F0)
             point = wp.vec3d(p2[0], p2[1], zc)
             v_rel = (vb + wp.cross(wb, point - xb)) - (va + wp.cross(wa, point - xa))
             nr = normal_spring(law, law.k_floe * share, r_star, m_eff * share, dm,
@@ -479,12 +574,7 @@ def floe_forces(
             c_n = c_n + nr.damping
             e_pair = e_pair + nr.energy
             centre = centre + point * share
-            depth_max = wp.max(depth_max, dm)
         # One tangential spring at the manifold's centre, capped by mu times the elastic load.
-        xi_prev = wp.vec3d(F0, F0, F0)
-        for s in range(MAX_NEIGHBOURS):
-            if nb_id_old[i, s] == j:
-                xi_prev = nb_xi_old[i, s]
         v_rel = (vb + wp.cross(wb, centre - xb)) - (va + wp.cross(wa, centre - xa))
         v_rel = wp.vec3d(v_rel[0], v_rel[1], F0)
         tr = friction_spring(law, k_n, c_n, law.mu_floe * elastic, nrm,
@@ -505,6 +595,8 @@ def floe_forces(
         if slot < MAX_NEIGHBOURS:
             nb_id[i, slot] = j
             nb_xi[i, slot] = tr.xi
+            nb_up[i, slot] = up
+            nb_d0[i, slot] = d0
             slot = slot + 1
     for s in range(slot, MAX_NEIGHBOURS):
         nb_id[i, s] = -1

@@ -210,6 +210,8 @@ class FloeDEM:
         d = self.device
         return dict(nb_id=wp.full((n, MAX_NEIGHBOURS), -1, dtype=wp.int32, device=d),
                     nb_xi=wp.zeros((n, MAX_NEIGHBOURS), dtype=wp.vec3d, device=d),
+                    nb_up=wp.zeros((n, MAX_NEIGHBOURS), dtype=wp.int32, device=d),
+                    nb_d0=wp.zeros((n, MAX_NEIGHBOURS), dtype=wp.float64, device=d),
                     bs_body=wp.full((n, SAMPLES), -1, dtype=wp.int32, device=d),
                     bs_xi=wp.zeros((n, SAMPLES), dtype=wp.vec3d, device=d),
                     ft_xi=wp.zeros(n, dtype=wp.vec3d, device=d))
@@ -459,7 +461,8 @@ class FloeDEM:
             self.thickness, self.area, self.water_velocity, self.external_force, self.awake,
             self.fine, fine_flag, self._computed, id_list, use_ids, self.grid.id,
             query_radius, self._law, self._water_struct(),
-            wp.float64(dt), old["nb_id"], old["nb_xi"], new["nb_id"], new["nb_xi"],
+            wp.float64(dt), old["nb_id"], old["nb_xi"], old["nb_up"], old["nb_d0"],
+            new["nb_id"], new["nb_xi"], new["nb_up"], new["nb_d0"],
             len(self.planes), self._plane_point, self._plane_normal, self._plane_velocity,
             has_mesh, mesh_id, self.mesh_motion, self.mesh_orientation,
             self.mesh_box, self._feature_grid.id, self._feature_points,
