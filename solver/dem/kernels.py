@@ -328,15 +328,18 @@ def advance_mesh(mesh_motion: wp.array(dtype=wp.vec3d), mesh_orientation: wp.arr
 class Faces:
     bottom: wp.float64         # heights of a floe's two faces above a point of the plane, m
     top: wp.float64
-    level: int                 # 0: tilted past 78 deg (a face is no height function there)
+    level: int                 # 0: tilted past 30 deg (no longer a level plate there)
 
 
 @wp.func
 def face_heights(c: wp.vec3d, q: wp.quatd, h: wp.float64, p: wp.vec2d) -> Faces:
-    """Where the vertical through p meets the floe's faces n.(X - c) = +-h/2 (n its axis)."""
+    """Where the vertical through p meets the floe's faces n.(X - c) = +-h/2 (n its axis).
+    Only for a floe within 30 deg of level: tipped further (a thick floe rolled over by
+    the stem), its faces' heights a radius away differ from its centre's by more than its
+    thickness and the level-plate picture of a rafting contact no longer holds."""
     n = wp.quat_rotate(q, wp.vec3d(F0, F0, F1))
     r = Faces()
-    if wp.abs(n[2]) < wp.float64(0.2):
+    if wp.abs(n[2]) < wp.float64(0.866):
         return r
     r.level = 1
     s = -(n[0] * (p[0] - c[0]) + n[1] * (p[1] - c[1]))
