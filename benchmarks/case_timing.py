@@ -57,7 +57,7 @@ def main() -> None:
         results[cid] = {"n_floes": int(run.attrs["n_floes"]), "inject_s": round(t_inject, 2),
                         "simulated_s": float(run.time[-1]),
                         "simulate_wall_s": run.attrs["provenance_wall_time_s"],
-                        "real_time_factor": run.attrs["real_time_factor"],
+                        "real_time_factor": run.attrs["provenance_real_time_factor"],
                         "time_step_s": run.attrs["time_step_s"],
                         "device": run.attrs["provenance_device"],
                         **{k: float(m[k]) for k in keep if k in m}}

@@ -73,7 +73,7 @@ def _simulate(args) -> None:
         raise CaseError("dem.time_step_s", f"the DEM diverged: {err}") from err
     print(f"{args.output}: {ds.sizes['time']} samples to t = {float(ds.time[-1]):.1f} s, "
           f"wall {ds.attrs['provenance_wall_time_s']:.1f} s, real-time factor "
-          f"{ds.attrs['real_time_factor']:.2f} on {ds.attrs['provenance_device']}")
+          f"{ds.attrs['provenance_real_time_factor']:.2f} on {ds.attrs['provenance_device']}")
 
 
 def _warm_kernels(args) -> None:

@@ -215,7 +215,7 @@ def simulate_case(case: dict, ice: xr.Dataset | None, out_path=None, device: str
     wall = time.perf_counter() - wall0
     ds = _dataset(case, ship, rec, zone_rec, snaps, snap_t, dem, dt_s, man)
     ds.attrs.update(provenance_attrs(str(device_name), wall))
-    ds.attrs["real_time_factor"] = float(t / wall) if wall > 0 else math.nan
+    ds.attrs["provenance_real_time_factor"] = float(t / wall) if wall > 0 else math.nan
     if out_path is not None:
         write_netcdf(ds, out_path)
     return ds

@@ -53,3 +53,14 @@ def test_reported_form_figures(hull):
     assert cb == pytest.approx(0.85, abs=0.01)
     assert hs.wetted_surface_m2 == pytest.approx(13.806, rel=0.02)
     assert abs(hs.gm_transverse_m(0.441)) < 0.05   # small, as the study's KG implies
+
+
+def test_a_waterline_angle_finer_than_a_straight_bow_is_refused():
+    """q = 1 (a straight waterline from the stem to B/2) is the finest bow of this family:
+    atan((B/2) / L_bow) = 25.7 deg for the reference ship. Below it the angle is an error
+    naming the parameter and its range, not quietly taken as 25.7 deg."""
+    from solver.errors import CaseError
+    fine = HullForm(waterline_angle_deg=25.8)
+    assert fine.bow_exponent() == pytest.approx(1.0, abs=0.02)
+    with pytest.raises(CaseError, match=r"ship.waterline_angle_deg: .*allowed 25.7 to 60 deg"):
+        HullForm(waterline_angle_deg=20.0).bow_exponent()

@@ -152,7 +152,7 @@ def netcdf_files(results: Path) -> dict[str, Path]:
 # Attributes that differ between identical runs: provenance (time, host, wall time; also
 # as metrics.nc's run_provenance_*), and run.nc's real-time factor, a wall-clock figure
 # outside that prefix.
-RUN_DEPENDENT = re.compile(r"(^|_)provenance_|^real_time_factor$")
+RUN_DEPENDENT = re.compile(r"(^|_)provenance_")
 
 
 def without_provenance(ds: xr.Dataset) -> xr.Dataset:

@@ -522,7 +522,7 @@ def floe_forces(
         # or pushed under, whose simplified geometry meets all at once) would fire its
         # spring at full depth. Its start depth beyond that is taken as an offset d0 that
         # shrinks with the depth and at OVERLAP_RECOVERY_M_S, so the pair is eased apart
-        # instead of thrown (a numerical shortcut, rare: see docs/model-limits).
+        # instead of thrown (a numerical shortcut, rare: see the README's model section).
         if up_prev == -1:
             reach = dt * wp.float64(2.0) * (wp.length(v[b] - v[a]) + wp.length(w[a]) * radius[a]
                                             + wp.length(w[b]) * radius[b])

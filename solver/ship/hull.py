@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..errors import CaseError
 from .hydrostatics import Hydrostatics, hydrostatics
 
 
@@ -68,6 +69,12 @@ class HullForm:
         """q with a waterline angle alpha where y = B/4: (B/2) q 0.5^((q-1)/q) / L_bow = tan alpha."""
         target = math.tan(math.radians(self.waterline_angle_deg)) * self.bow_length_fraction \
             * self.lpp_m / (0.5 * self.beam_m)
+        if target < 1.0:
+            # q = 1 is the straight wedge from the stem to B/2, the finest this family has
+            finest = math.degrees(math.atan(0.5 * self.beam_m / (self.bow_length_fraction * self.lpp_m)))
+            raise CaseError("ship.waterline_angle_deg",
+                            f"{self.waterline_angle_deg:g} is finer than this hull's bow allows: "
+                            f"allowed {finest:.1f} to 60 deg (a straight waterline from the stem)")
         lo, hi = 1.0 + 1e-9, 20.0
         for _ in range(80):
             q = 0.5 * (lo + hi)

@@ -18,7 +18,7 @@ with open(snakemake.log[0], "w") as log, contextlib.redirect_stdout(log), \
         ds = simulate_case(case, ice, snakemake.output[0], progress_stream=log)
         print(f"{snakemake.output[0]}: t = {float(ds.time[-1]):.1f} s simulated in "
               f"{ds.attrs['provenance_wall_time_s']:.1f} s (real-time factor "
-              f"{ds.attrs['real_time_factor']:.2f}) on {ds.attrs['provenance_device']}")
+              f"{ds.attrs['provenance_real_time_factor']:.2f}) on {ds.attrs['provenance_device']}")
     except (CaseError, DivergenceError) as err:
         error = f"error: case {snakemake.wildcards.case}: {err}"
         print(error)
