@@ -149,9 +149,8 @@ def netcdf_files(results: Path) -> dict[str, Path]:
     return {str(p.relative_to(results)): p for p in sorted(results.rglob("*.nc"))}
 
 
-# Attributes that differ between identical runs: provenance (time, host, wall time; also
-# as metrics.nc's run_provenance_*), and run.nc's real-time factor, a wall-clock figure
-# outside that prefix.
+# Attributes that differ between identical runs: provenance (time, host, wall time and
+# real-time factor; also as metrics.nc's run_provenance_*).
 RUN_DEPENDENT = re.compile(r"(^|_)provenance_")
 
 
