@@ -77,9 +77,12 @@ cases:
       #   2.2 m, walls:    168 +- 10.2 N
       #   2.8 m, walls:    87.5 +- 3.9 N
       #   3.4 m, walls:    56.1 +- 2.1 N
-      # Log-linear between the last two, 42.4 N falls at 3.8 m (an asymptote fitted through
-      # all three would put it at 4.1 m): 3.8 m with walls, about 3.5 beams, is this fit,
-      # not yet run. The pack is 65.22 % of the channel, so the floe count grows with it.
+      # (those four before floes could raft; the next with rafting, a fresh-clone study run)
+      #   3.8 m, walls:    35.5 +- 1.06 N (half the step: 35.75 +- 1.28 N), 10 790 floes
+      # 3.8 m was the log-linear fit through 2.8 and 3.4 m; it gives 16 % less than HSVA.
+      # Log-linear between 3.4 and 3.8 m, 42.4 N falls near 3.65 m: the next width to run,
+      # in a longer channel (the standard error is 3.0 % over this 25 s window; under 2 %
+      # needs (3.0 / 2)^2 = 2.25 times the window). Until then 3.8 m, the width that was run.
       # 20 m ahead of the bow (at x = 3.79 m) gives 42 s of towing at 0.474 m/s.
       region: {kind: channel, width_m: 3.8, length_m: 20.0, start_x_m: 4.0, walls: true}
       ice_free_patch: null
