@@ -119,14 +119,16 @@ def test_reference_ship_full_scale_parameters(paper):
     assert p["bow_length_m"] + p["parallel_length_m"] < p["length_m"]
 
 
-def test_alpha_is_measured_not_copied(paper):
+def test_an_alpha_the_bow_cannot_reach_is_refused(paper):
     """Below atan((B/2) / L_BOW) = 25.69 deg the parametric bow cannot reach the asked
-    waterline angle (its waterline is then straight): the measured alpha says so (1e-6 deg)."""
+    waterline angle (its finest waterline is straight): the hull refuses it with the
+    parameter and the allowed range, rather than building another angle than was asked."""
     ship = copy.deepcopy(paper["V1"]["ship"])
     ship["waterline_angle_deg"] = 20.0
-    p = hull_parameters(ship, 997.0)
     straight = math.degrees(math.atan(0.5 * ship["beam_m"] / (0.15 * ship["lpp_m"])))
-    assert p["alpha_deg"] == pytest.approx(straight, abs=1e-6) and p["alpha_deg"] > 25
+    assert straight == pytest.approx(25.69, abs=0.01)
+    with pytest.raises(CaseError, match=rf"ship.waterline_angle_deg: .*allowed {straight:.1f} to 60"):
+        hull_parameters(ship, 997.0)
 
 
 def test_froude_scaling_divides_by_lambda_cubed(paper):
