@@ -495,19 +495,20 @@ def floe_forces(
         # nearer the smaller floe (the overlap's centroid for equal floes)
         p_up = (wp.vec2d(xa[0], xa[1]) * radius[b] + wp.vec2d(xb[0], xb[1]) * radius[a]) / (
             radius[a] + radius[b])
-        fa = face_heights(xa, q[a], thickness[a], p_up)
-        fb = face_heights(xb, q[b], thickness[b], p_up)
         depth_up = -F1
         nrm_up = wp.vec3d(F0, F0, F1)
         zc_up = F0
-        if fa.level == 1 and fb.level == 1:
-            if xb[2] >= xa[2]:     # b above a: pushed up
-                depth_up = fa.top - fb.bottom
-                zc_up = HALF * (fa.top + fb.bottom)
-            else:
-                nrm_up = wp.vec3d(F0, F0, -F1)
-                depth_up = fb.top - fa.bottom
-                zc_up = HALF * (fb.top + fa.bottom)
+        if up_prev != 0:           # an in-plane contact never turns vertical: no need
+            fa = face_heights(xa, q[a], thickness[a], p_up)
+            fb = face_heights(xb, q[b], thickness[b], p_up)
+            if fa.level == 1 and fb.level == 1:
+                if xb[2] >= xa[2]:     # b above a: pushed up
+                    depth_up = fa.top - fb.bottom
+                    zc_up = HALF * (fa.top + fb.bottom)
+                else:
+                    nrm_up = wp.vec3d(F0, F0, -F1)
+                    depth_up = fb.top - fa.bottom
+                    zc_up = HALF * (fb.top + fa.bottom)
         up = up_prev
         if up_prev == -1:
             up = 0
@@ -524,9 +525,9 @@ def floe_forces(
         # shrinks with the depth and at OVERLAP_RECOVERY_M_S, so the pair is eased apart
         # instead of thrown (a numerical shortcut, rare: see the README's model section).
         if up_prev == -1:
-            reach = dt * wp.float64(2.0) * (wp.length(v[b] - v[a]) + wp.length(w[a]) * radius[a]
-                                            + wp.length(w[b]) * radius[b])
-            d0 = wp.max(depth - reach, F0)
+            closing = dt * wp.float64(2.0) * (wp.length(v[b] - v[a]) + wp.length(w[a]) * radius[a]
+                                              + wp.length(w[b]) * radius[b])
+            d0 = wp.max(depth - closing, F0)
         else:
             d0 = wp.max(wp.min(d0, depth) - OVERLAP_RECOVERY_M_S * dt, F0)
         count = pc.count
