@@ -14,6 +14,7 @@ import json
 import time
 from pathlib import Path
 
+import solver  # noqa: F401  (first: one BLAS thread, see solver/__init__.py)
 import numpy as np
 
 from solver.config import load_study

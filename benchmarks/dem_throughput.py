@@ -13,6 +13,7 @@ import argparse
 import time
 from pathlib import Path
 
+import solver  # noqa: F401  (first: one BLAS thread, see solver/__init__.py)
 import numpy as np
 import warp as wp
 

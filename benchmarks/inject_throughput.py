@@ -12,6 +12,7 @@ import math
 import time
 from pathlib import Path
 
+import solver  # noqa: F401  (first: one BLAS thread, see solver/__init__.py)
 import numpy as np
 
 from solver.config import complete_case, load_study

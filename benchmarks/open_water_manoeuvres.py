@@ -14,6 +14,7 @@ import copy
 import math
 import time
 
+import solver  # noqa: F401  (first: one BLAS thread, see solver/__init__.py)
 import numpy as np
 
 from solver.config import load_study

@@ -9,6 +9,7 @@ import sys
 import time
 from pathlib import Path
 
+import solver  # noqa: F401  (first: one BLAS thread, see solver/__init__.py)
 import numpy as np
 import warp as wp
 

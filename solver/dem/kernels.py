@@ -26,6 +26,8 @@ SAMPLES = 2 * MAX_OUTLINE  # body-contact samples per floe: outline points, top 
 F0 = wp.constant(wp.float64(0.0))
 F1 = wp.constant(wp.float64(1.0))
 HALF = wp.constant(wp.float64(0.5))
+QUARTER = wp.constant(wp.float64(0.25))
+MESH_SLACK_M = wp.constant(wp.float64(1.0e-3))  # single-precision mesh queries: a safe margin
 # How fast a contact that started too deep is eased apart (see floe_forces), m/s
 OVERLAP_RECOVERY_M_S = wp.constant(wp.float64(0.05))
 
@@ -290,6 +292,25 @@ def body_within(xi: wp.vec3d, pad: wp.float64, n_planes: int,
         c_mesh = wp.quat_rotate_inv(mesh_orientation[0], xi - mesh_motion[0])
         if in_box(c_mesh, mesh_box[0], mesh_box[1], pad):
             near = 1
+    return near
+
+
+@wp.func
+def mesh_within(mesh: wp.uint64, p: wp.vec3d, dist: wp.float64, search: wp.float64) -> int:
+    """1 where the mesh's surface comes within `dist` of the point p (mesh frame), or p is
+    inside the mesh with the surface within `search` (>= dist); a point deeper inside than
+    `search` is not seen (as by the outline points' own queries, which search as far)."""
+    mq = wp.mesh_query_point_sign_normal(mesh, wp.vec3(float(p[0]), float(p[1]), float(p[2])),
+                                         float(search))
+    near = int(0)
+    if mq.result:
+        if mq.sign < 0.0:
+            near = 1
+        else:
+            cl = wp.mesh_eval_position(mesh, mq.face, mq.u, mq.v)
+            d = wp.length(wp.vec3d(wp.float64(cl[0]), wp.float64(cl[1]), wp.float64(cl[2])) - p)
+            if d <= dist:
+                near = 1
     return near
 
 
@@ -612,9 +633,17 @@ def floe_forces(
         if -wp.dot(xi_ - plane_point[b], plane_normal[b]) > -reach:
             near = 1
     c_mesh = wp.quat_rotate_inv(mesh_q, xi_ - mesh_x)  # the floe's centre in the mesh frame
+    # Every outline point (and every part of the floe) lies within r_corner of the centre,
+    # so a floe whose centre is farther than that from the hull's surface cannot touch it:
+    # one query at the centre spares the 2 n_face point queries (a millimetre of slack
+    # for the single-precision mesh).
+    r_corner = wp.sqrt(ri * ri + QUARTER * hi * hi)
+    mesh_near = int(0)
     if has_mesh == 1:
         if in_box(c_mesh, mesh_box[0], mesh_box[1], reach):
-            near = 1
+            mesh_near = mesh_within(mesh, c_mesh, r_corner + MESH_SLACK_M, wp.float64(2.0) * ri + hi)
+    if mesh_near == 1:
+        near = 1
     n_face = face_points(ni)
     if near == 0:
         n_face = 0
@@ -639,7 +668,7 @@ def floe_forces(
                 best_body = b
                 best_n = plane_normal[b]
                 best_vb = plane_velocity[b]
-        if has_mesh == 1:
+        if mesh_near == 1:
             pl = wp.quat_rotate_inv(mesh_q, p - mesh_x)
             # only a point inside the mesh's bounding box can be inside the mesh
             if in_box(pl, mesh_box[0], mesh_box[1], F0):
@@ -684,65 +713,64 @@ def floe_forces(
 
     # --- sharp body edges (a stem) inside the floe: feature points against the prism
     ft_xi[i] = wp.vec3d(F0, F0, F0)
-    if has_mesh == 1:
-        if in_box(c_mesh, mesh_box[0], mesh_box[1], reach):
-            c_loc = c_mesh
-            fq = wp.hash_grid_query(feature_grid, wp.vec3(float(c_loc[0]), float(c_loc[1]), float(c_loc[2])),
-                                    float(ri + hi))
-            fj = int(0)
-            deepest = F0
-            deep_p = wp.vec3d(F0, F0, F0)
-            deep_n = wp.vec3d(F0, F0, F1)
-            while wp.hash_grid_query_next(fq, fj):
-                fp = feature_points[fj]
-                pw = mesh_x + wp.quat_rotate(mesh_q, wp.vec3d(wp.float64(fp[0]), wp.float64(fp[1]),
-                                                               wp.float64(fp[2])))
-                pf = wp.quat_rotate_inv(qi, pw - xi_)
-                # depth below each face of the prism; the smallest is the penetration
-                d_face = HALF * hi - wp.abs(pf[2])
-                nloc = wp.vec3d(F0, F0, wp.sign(pf[2]))
-                if ni == 0:
-                    rho = wp.sqrt(pf[0] * pf[0] + pf[1] * pf[1])
-                    d_side = ri - rho
-                    if d_side < d_face and rho > F0:
+    if mesh_near == 1:   # a feature point inside the floe is on the surface, within r_corner
+        c_loc = c_mesh
+        fq = wp.hash_grid_query(feature_grid, wp.vec3(float(c_loc[0]), float(c_loc[1]), float(c_loc[2])),
+                                float(ri + hi))
+        fj = int(0)
+        deepest = F0
+        deep_p = wp.vec3d(F0, F0, F0)
+        deep_n = wp.vec3d(F0, F0, F1)
+        while wp.hash_grid_query_next(fq, fj):
+            fp = feature_points[fj]
+            pw = mesh_x + wp.quat_rotate(mesh_q, wp.vec3d(wp.float64(fp[0]), wp.float64(fp[1]),
+                                                           wp.float64(fp[2])))
+            pf = wp.quat_rotate_inv(qi, pw - xi_)
+            # depth below each face of the prism; the smallest is the penetration
+            d_face = HALF * hi - wp.abs(pf[2])
+            nloc = wp.vec3d(F0, F0, wp.sign(pf[2]))
+            if ni == 0:
+                rho = wp.sqrt(pf[0] * pf[0] + pf[1] * pf[1])
+                d_side = ri - rho
+                if d_side < d_face and rho > F0:
+                    d_face = d_side
+                    nloc = wp.vec3d(pf[0] / rho, pf[1] / rho, F0)
+            else:
+                r_in = ri * wp.cos(wp.float64(3.141592653589793) / wp.float64(ni))
+                for e in range(ni):
+                    a_e = wp.float64(2.0) * wp.float64(3.141592653589793) * wp.float64(e + 1) / wp.float64(ni)
+                    ne = wp.vec3d(wp.cos(a_e), wp.sin(a_e), F0)
+                    d_side = r_in - wp.dot(pf, ne)
+                    if d_side < d_face:
                         d_face = d_side
-                        nloc = wp.vec3d(pf[0] / rho, pf[1] / rho, F0)
-                else:
-                    r_in = ri * wp.cos(wp.float64(3.141592653589793) / wp.float64(ni))
-                    for e in range(ni):
-                        a_e = wp.float64(2.0) * wp.float64(3.141592653589793) * wp.float64(e + 1) / wp.float64(ni)
-                        ne = wp.vec3d(wp.cos(a_e), wp.sin(a_e), F0)
-                        d_side = r_in - wp.dot(pf, ne)
-                        if d_side < d_face:
-                            d_face = d_side
-                            nloc = ne
-                if d_face > deepest:
-                    deepest = d_face
-                    deep_p = pw
-                    deep_n = wp.quat_rotate(qi, nloc)
-            # Used only where it is deeper than every outline point's contact, so one
-            # overlap is never counted twice.
-            if deepest > depth_max:
-                vp = vi + wp.cross(wi, deep_p - xi_)
-                vb = mesh_v + wp.cross(mesh_w, deep_p - mesh_x)
-                # the floe is pushed against the face normal (n from body to floe is -deep_n)
-                sp = contact_spring(law, law.k_body, law.mu_body, ri, mi, deepest, -deep_n,
-                                    vp - vb, ft_xi_old[i], dt)
-                f = f + sp.force
-                tau = tau + wp.cross(deep_p - xi_, sp.force)
-                e_el = e_el + sp.energy
-                p_body = p_body + wp.dot(sp.force, vb)
-                lf = lf + sp.loss
-                lt = lt + wp.cross(deep_p - xi_, sp.loss)
-                lb = lb + wp.dot(sp.loss, vb)
-                depth_max = deepest
-                contacts = contacts + 1
-                ft_xi[i] = sp.xi
-                wp.atomic_add(body_force, n_planes, -sp.force)
-                wp.atomic_add(body_torque, n_planes, wp.cross(deep_p - mesh_x, -sp.force))
-                pz = wp.quat_rotate_inv(mesh_q, deep_p - mesh_x)
-                wp.atomic_add(zone_force, hull_zone(pz[0], pz[1], zone_x), -sp.force)
-                wp.atomic_add(mesh_contacts, 0, 1)
+                        nloc = ne
+            if d_face > deepest:
+                deepest = d_face
+                deep_p = pw
+                deep_n = wp.quat_rotate(qi, nloc)
+        # Used only where it is deeper than every outline point's contact, so one
+        # overlap is never counted twice.
+        if deepest > depth_max:
+            vp = vi + wp.cross(wi, deep_p - xi_)
+            vb = mesh_v + wp.cross(mesh_w, deep_p - mesh_x)
+            # the floe is pushed against the face normal (n from body to floe is -deep_n)
+            sp = contact_spring(law, law.k_body, law.mu_body, ri, mi, deepest, -deep_n,
+                                vp - vb, ft_xi_old[i], dt)
+            f = f + sp.force
+            tau = tau + wp.cross(deep_p - xi_, sp.force)
+            e_el = e_el + sp.energy
+            p_body = p_body + wp.dot(sp.force, vb)
+            lf = lf + sp.loss
+            lt = lt + wp.cross(deep_p - xi_, sp.loss)
+            lb = lb + wp.dot(sp.loss, vb)
+            depth_max = deepest
+            contacts = contacts + 1
+            ft_xi[i] = sp.xi
+            wp.atomic_add(body_force, n_planes, -sp.force)
+            wp.atomic_add(body_torque, n_planes, wp.cross(deep_p - mesh_x, -sp.force))
+            pz = wp.quat_rotate_inv(mesh_q, deep_p - mesh_x)
+            wp.atomic_add(zone_force, hull_zone(pz[0], pz[1], zone_x), -sp.force)
+            wp.atomic_add(mesh_contacts, 0, 1)
 
     force[i] = f
     torque[i] = tau
@@ -904,7 +932,7 @@ def classify(
     n_planes: int, plane_point: wp.array(dtype=wp.vec3d), plane_normal: wp.array(dtype=wp.vec3d),
     plane_velocity: wp.array(dtype=wp.vec3d), has_mesh: int, mesh_motion: wp.array(dtype=wp.vec3d),
     mesh_orientation: wp.array(dtype=wp.quatd), mesh_box: wp.array(dtype=wp.vec3d),
-    fine: wp.array(dtype=wp.int32),
+    mesh: wp.uint64, fine: wp.array(dtype=wp.int32),
 ):
     """Multirate stepping (the idea of multiple-time-step DEM, e.g. Tuckerman, Berne &
     Martyna 1992, J. Chem. Phys. 97: 1990, applied by distance): a floe in contact, or
@@ -918,9 +946,17 @@ def classify(
     near = int(0)
     if n_contacts[i] > 0:
         near = 1
-    if body_within(xi, ri + thickness[i] + margin, n_planes, plane_point, plane_normal,
-                   plane_velocity, 0, has_mesh, mesh_motion, mesh_orientation, mesh_box) == 1:
+    hi = thickness[i]
+    if body_within(xi, ri + hi + margin, n_planes, plane_point, plane_normal,
+                   plane_velocity, 0, 0, mesh_motion, mesh_orientation, mesh_box) == 1:
         near = 1
+    if has_mesh == 1 and near == 0:
+        # near the hull's surface, not just inside its bounding box (as in floe_forces)
+        c_mesh = wp.quat_rotate_inv(mesh_orientation[0], xi - mesh_motion[0])
+        if in_box(c_mesh, mesh_box[0], mesh_box[1], ri + hi + margin):
+            r_corner = wp.sqrt(ri * ri + QUARTER * hi * hi)
+            near = mesh_within(mesh, c_mesh, r_corner + margin + MESH_SLACK_M,
+                               wp.float64(2.0) * ri + hi + margin)
     if near == 0:
         query = wp.hash_grid_query(grid, wp.vec3(float(xi[0]), float(xi[1]), float(xi[2])), reach)
         j = int(0)

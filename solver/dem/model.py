@@ -538,7 +538,7 @@ class FloeDEM:
                 float(2.0 * self.radius_max + margin + self._query_margin), wp.float64(margin),
                 len(self.planes), self._plane_point, self._plane_normal, self._plane_velocity,
                 1 if self.mesh is not None else 0, self.mesh_motion, self.mesh_orientation,
-                self.mesh_box, self.fine])
+                self.mesh_box, self.mesh.id if self.mesh is not None else wp.uint64(0), self.fine])
         self.body_force.zero_()
         self.body_torque.zero_()
         self._step_launches(self.steps % 2, fine_only, self.n, self._no_ids, 0,

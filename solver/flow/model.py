@@ -39,7 +39,8 @@ def multipole(r: wp.vec3d, q: wp.float64, dip: wp.vec3d, sec: wp.mat33d) -> wp.v
 
 @wp.kernel
 def floe_flow(x: wp.array(dtype=wp.vec3d), points: wp.array(dtype=wp.vec3d),
-              strengths: wp.array(dtype=wp.float64), n_nodes: int,
+              strengths: wp.array(dtype=wp.float64), cores: wp.array(dtype=wp.float64),
+              core_max: wp.float64, n_nodes: int,
               node_centre: wp.array(dtype=wp.vec3d), node_size: wp.array(dtype=wp.float64),
               node_start: wp.array(dtype=wp.int32), node_end: wp.array(dtype=wp.int32),
               node_skip: wp.array(dtype=wp.int32), node_leaf: wp.array(dtype=wp.int32),
@@ -61,13 +62,13 @@ def floe_flow(x: wp.array(dtype=wp.vec3d), points: wp.array(dtype=wp.vec3d),
         k = int(0)
         while k < n_nodes:
             r = p - node_centre[k]
-            if wp.length(r) * opening > node_size[k]:
+            if wp.length(r) * opening > wp.max(node_size[k], core_max):
                 vel = vel + multipole(r, node_q[k], node_dip[k], node_sec[k])
                 k = node_skip[k]
             elif node_leaf[k] == 1:
                 for j in range(node_start[k], node_end[k]):
                     d = p - points[j]
-                    rj = wp.length(d)
+                    rj = wp.max(wp.length(d), cores[j])   # a ball source (panels.py)
                     if rj > wp.float64(1e-9):
                         vel = vel + d * (strengths[j] / (wp.float64(4.0 * 3.141592653589793) * rj * rj * rj))
                 k = node_skip[k]
@@ -91,11 +92,14 @@ class FlowModel:
         self.cfg = flow_cfg
         self.panels = HullPanels(body_vertices, body_triangles) if flow_cfg["hull_flow"] else None
         d = dem.device
-        self.tree = PanelTree(self.panels.centres) if self.panels is not None else None
+        self.tree = (PanelTree(self.panels.centres, cores_m=self.panels.cores_m)
+                     if self.panels is not None else None)
         self.n_nodes = len(self.tree.start) if self.tree is not None else 0
         tree = self.tree or PanelTree(np.zeros((1, 3)))
         self._points = wp.array(tree.points, dtype=wp.vec3d, device=d)
         self._strengths = wp.zeros(len(tree.points), dtype=wp.float64, device=d)
+        self._cores = wp.array(tree.cores_m, dtype=wp.float64, device=d)
+        self._core_max = tree.core_max_m
         self._node = dict(
             centre=wp.array(tree.centre, dtype=wp.vec3d, device=d),
             size=wp.array(tree.size, dtype=wp.float64, device=d),
@@ -126,7 +130,8 @@ class FlowModel:
         dv, r_inf = (far_wake(thrust_n, advance_speed_m_s, self.radius, self.rho)
                      if self.cfg["slipstream"] else (0.0, self.radius))
         wp.launch(floe_flow, dim=self.dem.n, device=self.dem.device, inputs=[
-            self.dem.x, self._points, self._strengths, self.n_nodes, self._node["centre"],
+            self.dem.x, self._points, self._strengths, self._cores, wp.float64(self._core_max),
+            self.n_nodes, self._node["centre"],
             self._node["size"], self._node["start"], self._node["end"], self._node["skip"],
             self._node["leaf"], self._q, self._dip, self._sec, wp.float64(OPENING),
             wp.vec3d(*map(float, position)), wp.float64(heading), wp.float64(self.cutoff),

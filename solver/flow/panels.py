@@ -15,6 +15,14 @@ centroids gives the linear system
 solved once per hull for the three unit motions of the body frame (surge u, sway v, yaw r:
 V_body = (1, 0, 0), (0, 1, 0), (-y, x, 0)); any in-plane motion superposes them.
 Body frame: x forward, y to port, z up, origin at midship on the waterline (z = 0).
+
+Off the body, a point source's field grows as 1 / d^2 near its centroid, which a flat
+panel's does not (it stays of order sigma). Where floes are pressed against the hull, the
+flow is evaluated with each source spread uniformly over a ball of the panel's equal-area
+disk radius, rho_j = sqrt(A_j / pi): outside the ball the field is the point source's
+(Gauss), inside it falls linearly to zero, at most sigma_j / 4. Then the flow 1 mm off the
+reference hull stays below 3.5 times the ship's speed (point sources: 1 800 times; see
+tests/test_flow.py); from a panel's size outwards nothing changes.
 """
 
 from __future__ import annotations
@@ -52,15 +60,21 @@ def submerged_panels(vertices, triangles, max_edge_m: float | None = None):
     return c[keep], cross[keep] / (2.0 * area[keep, None]), area[keep]
 
 
-def source_velocity(points, centres, strengths, double_body: bool = True):
-    """Velocity (..., 3) at points of point sources `strengths` (m^3/s) at `centres`, and
-    their images in z = 0."""
+def source_velocity(points, centres, strengths, double_body: bool = True, cores_m=None):
+    """Velocity (..., 3) at points of sources `strengths` (m^3/s) at `centres`, and their
+    images in z = 0: point sources, or balls of radii `cores_m` (see the module's note)."""
     pts = np.asarray(points, float)
     out = np.zeros(pts.shape)
     mirrors = [centres] + ([centres * np.array([1.0, 1.0, -1.0])] if double_body else [])
     for c in mirrors:
-        out += np.einsum("...n,...nk->...k", strengths, d_over_r3(pts[..., None, :] - c))
+        out += np.einsum("...n,...nk->...k", strengths, d_over_r3(pts[..., None, :] - c, cores_m))
     return out
+
+
+def source_cores(areas) -> np.ndarray:
+    """The ball radius of each panel's source, rho = sqrt(A / pi) (m), the panel's
+    equal-area disk (module note)."""
+    return np.sqrt(np.asarray(areas, float) / np.pi)
 
 
 class HullPanels:
@@ -68,6 +82,7 @@ class HullPanels:
 
     def __init__(self, vertices, triangles, double_body: bool = True, max_edge_m=None):
         self.centres, self.normals, self.areas = submerged_panels(vertices, triangles, max_edge_m)
+        self.cores_m = source_cores(self.areas)
         self.double_body = double_body
         c, n, a = self.centres, self.normals, self.areas
         infl = np.einsum("ijk,ik->ij", d_over_r3(c[:, None, :] - c[None, :, :]), n) * a[None, :]
@@ -85,7 +100,8 @@ class HullPanels:
 
     def velocity(self, points, u: float, v: float, r: float) -> np.ndarray:
         """Disturbance velocity (body frame) at points (body frame) for body motion u, v, r."""
-        return source_velocity(points, self.centres, self.strengths(u, v, r), self.double_body)
+        return source_velocity(points, self.centres, self.strengths(u, v, r), self.double_body,
+                               self.cores_m)
 
 
 class PanelTree:
@@ -98,9 +114,12 @@ class PanelTree:
     Nodes come from recursive bisection of the source points along their longest extent
     (at most `leaf` sources in a leaf), stored in depth-first pre-order: node i's subtree
     is nodes i .. skip[i] - 1, its sources the range [start[i], end[i]) of the sorted
-    sources, so a kernel walks the tree without a stack."""
+    sources, so a kernel walks the tree without a stack. With `cores_m` the sources are
+    balls (module note); a node's expansion is then used only beyond its size and the
+    largest core (outside every ball, where the ball's field is the point source's)."""
 
-    def __init__(self, centres: np.ndarray, double_body: bool = True, leaf: int = 16):
+    def __init__(self, centres: np.ndarray, double_body: bool = True, leaf: int = 16,
+                 cores_m=None):
         pts = np.asarray(centres, float)
         src = np.arange(len(pts))
         if double_body:
@@ -127,6 +146,9 @@ class PanelTree:
         self.order = np.array(order)
         self.source = src[self.order]            # the panel each sorted source takes its strength from
         self.points = pts[self.order]
+        cores = np.zeros(len(centres)) if cores_m is None else np.asarray(cores_m, float)
+        self.cores_m = cores[self.source]
+        self.core_max_m = float(cores.max()) if len(cores) else 0.0
         self.start, self.end, self.skip = (np.array(v, np.int32) for v in (start, end, skip))
         self.leaf = self.skip == np.arange(len(start)) + 1   # no children
         # node centroids and sizes (largest distance of a source from the centroid)
@@ -166,12 +188,12 @@ class PanelTree:
             i = 0
             while i < len(self.start):
                 r = x - self.centre[i]
-                if np.linalg.norm(r) * opening > self.size[i]:
+                if np.linalg.norm(r) * opening > max(self.size[i], self.core_max_m):
                     out[k] += multipole_velocity(r, q[i], dip[i], sec[i])
                     i = self.skip[i]
                 elif self.leaf[i]:
                     a, b = self.start[i], self.end[i]
-                    out[k] += s[a:b] @ d_over_r3(x - self.points[a:b])
+                    out[k] += s[a:b] @ d_over_r3(x - self.points[a:b], self.cores_m[a:b])
                     i = self.skip[i]
                 else:
                     i += 1
@@ -192,6 +214,11 @@ def multipole_velocity(r: np.ndarray, q, dip, sec) -> np.ndarray:
     return v / (4.0 * np.pi)
 
 
-def d_over_r3(d):
-    r3 = np.linalg.norm(d, axis=-1) ** 3
+def d_over_r3(d, cores_m=None):
+    """K(d) = d / (4 pi |d|^3), zero at d = 0; with `cores_m`, |d| is taken no smaller than
+    the core (the field of a uniform ball of that radius)."""
+    r = np.linalg.norm(d, axis=-1)
+    if cores_m is not None:
+        r = np.maximum(r, cores_m)
+    r3 = r ** 3
     return d / (4.0 * np.pi * np.where(r3 > 0, r3, np.inf)[..., None])
