@@ -83,28 +83,41 @@ def test_hull_flow_has_little_normal_component_through_the_hull():
 
 def test_flow_against_the_hull_stays_of_the_order_of_the_ship_speed():
     """A floe pressed against the hull (1 and 5 mm off a panel's centre) must not meet the
-    point sources' 1 / d^2 near field (1 800 times the ship's speed at 1 mm; such a flow
+    point sources' 1 / d^2 near field (over 100 times the ship's speed at 1 mm; such a flow
     once threw a floe off the hull's bottom at 10 m/s). With each source a ball of the
-    panel's equal-area radius, the flow stays below 4 times the speed (the hull's speed at
-    its ends in yaw) in surge, sway and yaw: measured 2.3, 3.5 and 3.0 (2 cm off, outside
-    nearly every ball, already 2.7, 2.6 and 2.2: the bilge and stem corners)."""
+    panel's equal-area radius, the floes' flow (the kernel's treecode) stays below 4 times
+    the speed (the hull's speed at its ends in yaw) in surge, sway and yaw: measured 2.3,
+    3.5 and 3.0 (2 cm off, outside nearly every ball, already 2.7, 2.6 and 2.2: the bilge
+    and stem corners)."""
+    from types import SimpleNamespace
+
+    import warp as wp
+
     from solver.config import load_study
+    from solver.flow.model import FlowModel
     from solver.flow.panels import source_velocity
     from solver.ship.build import panel_mesh
 
     cfg = load_study("configs/paper.yaml").cases["V2"]
     ship = cfg["ship"]
     pv, pt = panel_mesh(ship, 997.0, cfg["flow"]["panels_length"], cfg["flow"]["panels_girth"])
-    panels = HullPanels(pv - np.array([0.5 * ship["lpp_m"], 0.0, ship["draught_m"]]), pt)
+    pv = pv - np.array([0.5 * ship["lpp_m"], 0.0, ship["draught_m"]])
+    probe = SimpleNamespace(n=0, device="cpu")
+    flow = FlowModel(probe, pv, pt, dict(cfg["flow"], slipstream=False), (0.0, 0.0, -0.3),
+                     0.122, 997.0, ship["lpp_m"])
+    panels = flow.panels
+    pts = np.vstack([panels.centres + off * panels.normals for off in (0.001, 0.005)])
+    probe.n = len(pts)
+    probe.x = wp.array(pts, dtype=wp.vec3d, device="cpu")
+    probe.water_velocity = wp.zeros(len(pts), dtype=wp.vec3d, device="cpu")
     L = ship["lpp_m"]
     for u, v, r in ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 2.0 / L)):
-        for off in (0.001, 0.005):
-            pts = panels.centres + off * panels.normals
-            speed = np.linalg.norm(panels.velocity(pts, u, v, r), axis=1).max()
-            assert speed < 4.0, (u, v, r, off, speed)
-    # the point sources alone (no balls) are what the balls mend
-    pts = panels.centres + 0.001 * panels.normals
-    bare = source_velocity(pts, panels.centres, panels.strengths(1.0, 0.0, 0.0))
+        flow.update((0.0, 0.0, 0.0), 0.0, u, v, r, 0.0, 1.0)
+        speed = np.linalg.norm(probe.water_velocity.numpy(), axis=1).max()
+        assert speed < 4.0, (u, v, r, speed)
+    # the bare point sources (no balls) are what the balls mend: at 1 mm off the first
+    # 500 panels, already over 100 times the speed
+    bare = source_velocity(pts[:500], panels.centres, panels.strengths(1.0, 0.0, 0.0))
     assert np.linalg.norm(bare, axis=1).max() > 100.0
 
 
