@@ -121,6 +121,23 @@ def test_flow_against_the_hull_stays_of_the_order_of_the_ship_speed():
     assert np.linalg.norm(bare, axis=1).max() > 100.0
 
 
+def test_a_cached_hull_solve_is_the_solve(tmp_path, monkeypatch):
+    """The panels' solve is kept on disk by the panels' own bytes; a second hull built from
+    the same mesh reads it back bit for bit, and a changed mesh is solved afresh."""
+    import solver.flow.panels as panels_mod
+
+    monkeypatch.setattr(panels_mod, "CACHE_DIR", tmp_path)
+    v, t = uv_sphere(1.0, n_theta=8, n_phi=16, centre=(0.0, 0.0, -3.0))
+    first = HullPanels(v, t)
+    assert len(list(tmp_path.glob("panels-*.npy"))) == 1
+    again = HullPanels(v, t)
+    assert np.array_equal(again.unit_strengths, first.unit_strengths)
+    assert np.array_equal(again.unit_strengths, first._solve())
+    moved = HullPanels(v + np.array([0.0, 0.0, -0.5]), t)
+    assert len(list(tmp_path.glob("panels-*.npy"))) == 2
+    assert not np.array_equal(moved.unit_strengths, first.unit_strengths)
+
+
 def test_far_slipstream_matches_momentum_theory():
     """With no spreading, the far slipstream (20 radii behind) is V_a (sqrt(1 + C_T) - 1)
     within 5 % (the on-axis development gives 0.1 % short at 20 R)."""

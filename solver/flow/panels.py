@@ -27,7 +27,17 @@ tests/test_flow.py); from a panel's size outwards nothing changes.
 
 from __future__ import annotations
 
+import hashlib
+import os
+from pathlib import Path
+
 import numpy as np
+
+# Solved hulls are kept here (as Warp keeps its kernels), keyed by the panels themselves:
+# every case of a study has the same hull, and the solve costs ~15 s on one thread.
+CACHE_DIR = Path(os.environ.get("BRASH_TURN_CACHE",
+                                Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache"))
+                                / "brash-turn"))
 
 
 def subdivide(corners: np.ndarray, max_edge_m: float) -> np.ndarray:
@@ -84,16 +94,34 @@ class HullPanels:
         self.centres, self.normals, self.areas = submerged_panels(vertices, triangles, max_edge_m)
         self.cores_m = source_cores(self.areas)
         self.double_body = double_body
+        key = hashlib.sha256(b"hull-panels-v1" + bytes([double_body]) + self.centres.tobytes()
+                             + self.normals.tobytes() + self.areas.tobytes()).hexdigest()[:32]
+        cached = CACHE_DIR / f"panels-{key}.npy"
+        try:
+            self.unit_strengths = np.load(cached)
+        except (OSError, ValueError):
+            self.unit_strengths = self._solve()
+            try:
+                CACHE_DIR.mkdir(parents=True, exist_ok=True)
+                tmp = cached.with_suffix(f".{os.getpid()}.tmp")
+                with open(tmp, "wb") as f:
+                    np.save(f, self.unit_strengths)
+                os.replace(tmp, cached)             # whole or not at all
+            except OSError:
+                pass                                # no cache: solved again next time
+
+    def _solve(self) -> np.ndarray:
+        """Point-source strengths (panels, 3), m^3/s per unit u, v, r (module docstring)."""
         c, n, a = self.centres, self.normals, self.areas
         infl = np.einsum("ijk,ik->ij", d_over_r3(c[:, None, :] - c[None, :, :]), n) * a[None, :]
-        if double_body:
+        if self.double_body:
             ci = c * np.array([1.0, 1.0, -1.0])
             di = c[:, None, :] - ci[None, :, :]
             infl += np.einsum("ijk,ik->ij", d_over_r3(di), n) * a[None, :]
         infl[np.diag_indices_from(infl)] += 0.5
         rhs = np.column_stack([n[:, 0], n[:, 1], -c[:, 1] * n[:, 0] + c[:, 0] * n[:, 1]])
         sigma = np.linalg.solve(infl, rhs)             # (panels, 3): per unit u, v, r
-        self.unit_strengths = sigma * a[:, None]        # point-source strengths, m^3/s per unit
+        return sigma * a[:, None]
 
     def strengths(self, u: float, v: float, r: float) -> np.ndarray:
         return self.unit_strengths @ np.array([u, v, r])
