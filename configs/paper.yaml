@@ -79,10 +79,12 @@ cases:
       #   3.4 m, walls:    56.1 +- 2.1 N
       # (those four before floes could raft; the next with rafting, a fresh-clone study run)
       #   3.8 m, walls:    35.5 +- 1.06 N (half the step: 35.75 +- 1.28 N), 10 790 floes
-      # 3.8 m was the log-linear fit through 2.8 and 3.4 m; it gives 16 % less than HSVA.
+      #   3.8 m, walls, with the hull flow's sources smoothed near the hull (fresh-clone
+      #                    study run): 36.3 +- 1.24 N (half the step: 36.1 +- 1.09 N)
+      # 3.8 m was the log-linear fit through 2.8 and 3.4 m; it gives 14 % less than HSVA.
       # Log-linear between 3.4 and 3.8 m, 42.4 N falls near 3.65 m: the next width to run,
-      # in a longer channel (the standard error is 3.0 % over this 25 s window; under 2 %
-      # needs (3.0 / 2)^2 = 2.25 times the window). Until then 3.8 m, the width that was run.
+      # in a longer channel (the standard error is 3.4 % over this 25 s window; under 2 %
+      # needs (3.4 / 2)^2 = 2.9 times the window). Until then 3.8 m, the width that was run.
       # 20 m ahead of the bow (at x = 3.79 m) gives 42 s of towing at 0.474 m/s.
       region: {kind: channel, width_m: 3.8, length_m: 20.0, start_x_m: 4.0, walls: true}
       ice_free_patch: null
