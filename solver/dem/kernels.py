@@ -315,6 +315,22 @@ def mesh_within(mesh: wp.uint64, p: wp.vec3d, dist: wp.float64, search: wp.float
 
 
 @wp.func
+def floe_near_mesh(mesh: wp.uint64, c_mesh: wp.vec3d, lo: wp.vec3d, hi_box: wp.vec3d,
+                   ri: wp.float64, hi: wp.float64, margin: wp.float64) -> int:
+    """1 where a floe (centre c_mesh in the mesh frame, radius ri, thickness hi) may come
+    within `margin` of the mesh: every part of it lies within r_corner of its centre, so
+    a centre farther than r_corner + margin from the surface cannot; one query at the
+    centre in place of the outline points' (a millimetre of slack for the single-precision
+    mesh). The bounding box is tried first."""
+    near = int(0)
+    if in_box(c_mesh, lo, hi_box, ri + hi + margin):
+        r_corner = wp.sqrt(ri * ri + QUARTER * hi * hi)
+        near = mesh_within(mesh, c_mesh, r_corner + margin + MESH_SLACK_M,
+                           wp.float64(2.0) * ri + hi + margin)
+    return near
+
+
+@wp.func
 def hull_zone(x_local: wp.float64, y_local: wp.float64, zone_x: wp.float64):
     """0..5: bow port, bow starboard, midship port, midship starboard, stern port, stern
     starboard (body frame: x forward, y to port)."""
@@ -633,15 +649,10 @@ def floe_forces(
         if -wp.dot(xi_ - plane_point[b], plane_normal[b]) > -reach:
             near = 1
     c_mesh = wp.quat_rotate_inv(mesh_q, xi_ - mesh_x)  # the floe's centre in the mesh frame
-    # Every outline point (and every part of the floe) lies within r_corner of the centre,
-    # so a floe whose centre is farther than that from the hull's surface cannot touch it:
-    # one query at the centre spares the 2 n_face point queries (a millimetre of slack
-    # for the single-precision mesh).
-    r_corner = wp.sqrt(ri * ri + QUARTER * hi * hi)
+    # one query at the centre spares the 2 n_face point queries where the floe is off the hull
     mesh_near = int(0)
     if has_mesh == 1:
-        if in_box(c_mesh, mesh_box[0], mesh_box[1], reach):
-            mesh_near = mesh_within(mesh, c_mesh, r_corner + MESH_SLACK_M, wp.float64(2.0) * ri + hi)
+        mesh_near = floe_near_mesh(mesh, c_mesh, mesh_box[0], mesh_box[1], ri, hi, F0)
     if mesh_near == 1:
         near = 1
     n_face = face_points(ni)
@@ -713,7 +724,7 @@ def floe_forces(
 
     # --- sharp body edges (a stem) inside the floe: feature points against the prism
     ft_xi[i] = wp.vec3d(F0, F0, F0)
-    if mesh_near == 1:   # a feature point inside the floe is on the surface, within r_corner
+    if mesh_near == 1:   # a feature point inside the floe is on the surface, near its centre
         c_loc = c_mesh
         fq = wp.hash_grid_query(feature_grid, wp.vec3(float(c_loc[0]), float(c_loc[1]), float(c_loc[2])),
                                 float(ri + hi))
@@ -953,10 +964,7 @@ def classify(
     if has_mesh == 1 and near == 0:
         # near the hull's surface, not just inside its bounding box (as in floe_forces)
         c_mesh = wp.quat_rotate_inv(mesh_orientation[0], xi - mesh_motion[0])
-        if in_box(c_mesh, mesh_box[0], mesh_box[1], ri + hi + margin):
-            r_corner = wp.sqrt(ri * ri + QUARTER * hi * hi)
-            near = mesh_within(mesh, c_mesh, r_corner + margin + MESH_SLACK_M,
-                               wp.float64(2.0) * ri + hi + margin)
+        near = floe_near_mesh(mesh, c_mesh, mesh_box[0], mesh_box[1], ri, hi, margin)
     if near == 0:
         query = wp.hash_grid_query(grid, wp.vec3(float(xi[0]), float(xi[1]), float(xi[2])), reach)
         j = int(0)
