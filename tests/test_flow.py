@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from solver.flow.jet import far_wake, jet_speed
-from solver.flow.panels import HullPanels
+from solver.flow.panels import HullPanels, d_over_r3, submerged_panels
 
 
 def uv_sphere(radius, n_theta=24, n_phi=48, centre=(0.0, 0.0, 0.0)):
@@ -136,6 +136,28 @@ def test_a_cached_hull_solve_is_the_solve(tmp_path, monkeypatch):
     moved = HullPanels(v + np.array([0.0, 0.0, -0.5]), t)
     assert len(list(tmp_path.glob("panels-*.npy"))) == 2
     assert not np.array_equal(moved.unit_strengths, first.unit_strengths)
+
+
+def test_the_hull_solve_rounds_the_same_whatever_blas_threads_the_process_set():
+    """Same case, same result: numpy's LU on two BLAS threads rounds differently from one
+    (checked here on the 2 208-panel sphere), and the cache would
+    hand that to every later run; the solve takes one thread, whatever the caller set."""
+    from threadpoolctl import threadpool_limits
+
+    v, t = uv_sphere(1.0, centre=(0.0, 0.0, -3.0))
+    panels = HullPanels.__new__(HullPanels)
+    panels.centres, panels.normals, panels.areas = submerged_panels(v, t, None)
+    panels.double_body = True
+    c, n, a = panels.centres, panels.normals, panels.areas
+    infl = np.einsum("ijk,ik->ij", d_over_r3(c[:, None, :] - c[None, :, :]), n) * a[None, :]
+    infl[np.diag_indices_from(infl)] += 0.5
+    by_threads = {}
+    for threads in (1, 2):
+        with threadpool_limits(limits=threads, user_api="blas"):
+            by_threads[threads] = (np.linalg.solve(infl, n), panels._solve())
+    if np.array_equal(by_threads[1][0], by_threads[2][0]):
+        pytest.skip("this machine's BLAS rounds alike on one and two threads: nothing to see")
+    assert np.array_equal(by_threads[1][1], by_threads[2][1])
 
 
 def test_far_slipstream_matches_momentum_theory():

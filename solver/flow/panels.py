@@ -32,6 +32,7 @@ import os
 from pathlib import Path
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 # Solved hulls are kept here (as Warp keeps its kernels), keyed by the panels themselves:
 # every case of a study has the same hull, and the solve costs ~15 s on one thread.
@@ -94,7 +95,7 @@ class HullPanels:
         self.centres, self.normals, self.areas = submerged_panels(vertices, triangles, max_edge_m)
         self.cores_m = source_cores(self.areas)
         self.double_body = double_body
-        key = hashlib.sha256(b"hull-panels-v1" + bytes([double_body]) + self.centres.tobytes()
+        key = hashlib.sha256(b"hull-panels-v2" + bytes([double_body]) + self.centres.tobytes()
                              + self.normals.tobytes() + self.areas.tobytes()).hexdigest()[:32]
         cached = CACHE_DIR / f"panels-{key}.npy"
         try:
@@ -120,7 +121,10 @@ class HullPanels:
             infl += np.einsum("ijk,ik->ij", d_over_r3(di), n) * a[None, :]
         infl[np.diag_indices_from(infl)] += 0.5
         rhs = np.column_stack([n[:, 0], n[:, 1], -c[:, 1] * n[:, 0] + c[:, 0] * n[:, 1]])
-        sigma = np.linalg.solve(infl, rhs)             # (panels, 3): per unit u, v, r
+        # One BLAS thread, whatever the process set before: LAPACK's threaded LU rounds
+        # differently with the thread count, and the cache shares the result.
+        with threadpool_limits(limits=1, user_api="blas"):
+            sigma = np.linalg.solve(infl, rhs)         # (panels, 3): per unit u, v, r
         return sigma * a[:, None]
 
     def strengths(self, u: float, v: float, r: float) -> np.ndarray:
