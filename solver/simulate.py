@@ -58,6 +58,8 @@ SERIES = {  # name: (units, long_name)
     "floe_kinetic_energy": ("J", "kinetic energy of the floes"),
     "contact_dissipation": ("J", "energy dissipated by the floes since the start (cumulative)"),
     "max_overlap": ("m", "deepest contact overlap of any floe at the sample"),
+    "floes_awake": ("1", "floes stepped (not asleep or frozen) at the sample"),
+    "floes_frozen": ("1", "floes frozen in the far wake (dem.freeze_behind_stern_m) so far"),
 }
 
 
@@ -123,6 +125,8 @@ def simulate_case(case: dict, ice: xr.Dataset | None, out_path=None, device: str
             flow = FlowModel(dem, pv, pt, case["flow"], prop_at,
                              0.5 * cfg["propeller"]["diameter_m"], ship.rho_kg_m3, ship.lpp_m)
     device_name = dem.device if dem is not None else "cpu (no floes: ship equations only)"
+    freeze_behind_m = case["dem"]["freeze_behind_stern_m"] if dem is not None else None
+    n_frozen = 0
     out_every = max(1, int(round(case["output"]["interval_s"] / dt_s)))
     snap_every = max(1, int(round(case["output"]["snapshot_interval_s"] / dt_s)))
     flow_every = max(1, int(round(case["flow"]["update_interval_s"] / dt_s)))
@@ -153,13 +157,14 @@ def simulate_case(case: dict, ice: xr.Dataset | None, out_path=None, device: str
             rudder_force_x=loads["rudder_force_x"], rudder_force_y=loads["rudder_force_y"],
             rudder_force_z=0.0, thrust=loads["thrust"], torque=loads["torque"],
             hull_contacts=acc["hull_contacts"] / n, floe_contacts=0.0, floe_kinetic_energy=0.0,
-            contact_dissipation=0.0, max_overlap=0.0)
+            contact_dissipation=0.0, max_overlap=0.0, floes_awake=0.0, floes_frozen=float(n_frozen))
         if dem is not None:
             vals["floe_contacts"] = float(dem.n_contacts.numpy().sum())
             e = dem.energies()
             vals["floe_kinetic_energy"] = e["kinetic_j"]
             vals["contact_dissipation"] = e["dissipated_j"]
             vals["max_overlap"] = float(dem.max_depth.numpy().max())
+            vals["floes_awake"] = float(dem.awake.numpy().sum())
         for name in SERIES:
             rec[name].append(vals[name])
         zone_rec.append(acc["zone"] / n)
@@ -190,6 +195,11 @@ def simulate_case(case: dict, ice: xr.Dataset | None, out_path=None, device: str
                 loads = ship.loads(st, rudder, ship.rps if man.propelled else 0.0)
                 flow.update(pos, st.heading, st.u, st.v, st.r,
                             loads["thrust"] if man.propelled else 0.0, loads["advance_speed"])
+            if freeze_behind_m is not None and k % flow_every == 0:
+                # along the course from midship: the far wake, left behind for good
+                xy = dem.x.numpy()[:, :2] - (st.x0, st.y0)
+                along = xy[:, 0] * math.cos(st.heading) + xy[:, 1] * math.sin(st.heading)
+                n_frozen = dem.freeze(along < -0.5 * ship.lpp_m - freeze_behind_m)
             dem.run(n_sub, graph_steps=n_sub)
             load = dem.take_mesh_load()
             f_body = rot.T @ load["force"]

@@ -449,6 +449,32 @@ def test_culling_in_captured_graphs_leaves_the_result_unchanged(device):
     assert np.abs(x_cull - x_all).max() < 1e-9
 
 
+@pytest.mark.parametrize("device", DEVICES)
+def test_a_frozen_floe_stays_put_and_turns_back_a_floe_that_hits_it(device):
+    """FloeDEM.freeze (the far-wake cut-off of a channel tow): the frozen floe keeps its
+    position bit for bit through a hit, with culling on and by graph replay (nothing wakes
+    it), while the floe that hits it rebounds, slower than it came: a fixed obstacle."""
+    contact = ContactSettings(restitution=0.5, friction_ice_ice=0.0)
+    width = 2 * 0.2 * math.cos(math.pi / 4)
+    dem = FloeDEM([[0.0, 0.0], [width + 0.05, 0.0]], [0.0, 0.0], [4, 4], [0.2, 0.2], H, RHO_I,
+                  water=STILL, contact=contact, device=device, dt_safety=0.05)
+    dem.cull = True
+    v = np.zeros((2, 3))
+    v[1, 0] = -0.1
+    dem.v.assign(v)
+    assert dem.freeze(np.array([True, False])) == 1
+    assert dem.freeze(np.array([True, False])) == 1     # freezing again changes nothing
+    x_frozen = dem.x.numpy()[0].copy()
+    hit = False
+    for _ in range(30):
+        dem.run(int(0.05 / dem.dt) // 2 * 2)
+        hit = hit or int(dem.n_contacts.numpy()[1]) > 0
+    assert hit
+    assert np.array_equal(dem.x.numpy()[0], x_frozen)
+    assert dem.awake.numpy()[0] == 0
+    assert 0.0 < dem.v.numpy()[1, 0] < 0.1
+
+
 def _stiff_sparse_run(multirate, device, seconds=1.5):
     """A box hull pushed at 0.3 m/s through a sparse field of stiff floes (E = 200 MPa:
     a 5e-5 s contact step, 100 times shorter than the floes' heave step)."""

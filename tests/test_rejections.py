@@ -115,3 +115,19 @@ def test_help_explains_every_option():
     assert proc.returncode == 0
     for option in ("CASE", "--study", "--case", "--realization", "--output"):
         assert option in proc.stdout
+
+
+def test_freezing_the_wake_needs_a_tow(tmp_path):
+    """dem.freeze_behind_stern_m cuts the domain along a straight course: a turn has none."""
+    case_file = tmp_path / "case.yaml"
+    out = tmp_path / "ice.nc"
+    for dem, manoeuvre, expected in (
+            ({"freeze_behind_stern_m": 3.0}, {"mode": "turn"}, "allowed only with manoeuvre.mode: tow"),
+            ({"freeze_behind_stern_m": -1.0}, {"mode": "tow"}, "dem.freeze_behind_stern_m")):
+        case_file.write_text(yaml.safe_dump({"id": "bad", "ice": BASE_ICE, "dem": dem,
+                                             "manoeuvre": manoeuvre}))
+        proc = run_solver("inject", str(case_file), "-o", str(out))
+        assert proc.returncode == 2, proc.stderr
+        lines = proc.stderr.strip().splitlines()
+        assert len(lines) == 1 and expected in lines[0], proc.stderr
+        assert not out.exists()

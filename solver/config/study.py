@@ -82,6 +82,9 @@ def check_case(case: dict, where: str = "") -> dict:
     try:
         if case.get("ice") is not None:
             check_ice(case["ice"])
+        if case["dem"].get("freeze_behind_stern_m") is not None and case["manoeuvre"]["mode"] != "tow":
+            raise CaseError("dem.freeze_behind_stern_m", "allowed only with manoeuvre.mode: tow "
+                            "(a straight course); null otherwise")
     except CaseError as err:
         raise CaseError(f"{where}.{err.path}" if where else err.path, err.message) from None
     return case

@@ -91,6 +91,29 @@ def tangential_ratio(poisson: float) -> float:
     return 2.0 * (1.0 - poisson) / (2.0 - poisson)
 
 
+def normal_stiffnesses(model: str, stiffness_from: str, spring_n_m: float,
+                       youngs_modulus_pa: float, poisson: float,
+                       h_min_m: float) -> tuple[float, float]:
+    """(floe-floe, floe-body) normal stiffness: the spring (N/m); from E, the linear law's
+    (pi/4) E* h with the thinnest floe's h (N/m); or Hertz's (4/3) E* (N/m^1.5, times
+    sqrt(R*) in the kernels)."""
+    if model != "hertz" and stiffness_from != "modulus":
+        return spring_n_m, spring_n_m
+    e_ice = effective_modulus(youngs_modulus_pa, poisson, False)
+    e_body = effective_modulus(youngs_modulus_pa, poisson, True)
+    factor = 4.0 / 3.0 if model == "hertz" else math.pi / 4 * h_min_m
+    return factor * e_ice, factor * e_body
+
+
+def max_stiffness(model: str, k_floe: float, k_body: float, r_max_m: float,
+                  h_max_m: float) -> float:
+    """The largest normal stiffness (N/m) a contact can have (Hertz: at 5 % of h)."""
+    k = max(k_floe, k_body)
+    if model == "hertz":
+        k = hertz_reference_stiffness(k * math.sqrt(r_max_m), h_max_m)
+    return k
+
+
 def time_step(min_mass_kg: float, stiffness_n_m: float, heave_omega: float,
               safety: float) -> float:
     """dt = safety / omega_max, omega_max the highest of the contact frequency
@@ -114,4 +137,5 @@ def restitution_check(law: str, restitution: float) -> float:
 
 
 __all__ = ["damping_factor", "effective_modulus", "tangential_ratio", "time_step",
+           "normal_stiffnesses", "max_stiffness",
            "hertz_reference_stiffness", "restitution_check"]

@@ -425,8 +425,10 @@ def floe_forces(
     zone_x: wp.float64, zone_force: wp.array(dtype=wp.vec3d), mesh_contacts: wp.array(dtype=wp.int32),
 ):
     i = wp.tid()
-    if use_ids == 1:       # a compacted launch over the listed floes only
-        i = ids[i]
+    if use_ids == 1:       # a compacted launch over the listed floes only: count, ids
+        if i >= ids[0]:
+            return
+        i = ids[i + 1]
     if awake[i] == 0 or (fine_only == 1 and fine[i] == 0):
         # At rest in equilibrium, touching nothing: no force to compute (see `sleep`); or a
         # free floe between its long steps (see `classify`): it touches nothing either.
@@ -821,7 +823,9 @@ def integrate(
     """
     i = wp.tid()
     if use_ids == 1:
-        i = ids[i]
+        if i >= ids[0]:
+            return
+        i = ids[i + 1]
     if (fine_only == 1 and fine[i] == 0) or awake[i] == 0:
         dissipation_step[i] = F0   # nothing moves (x32 stays as it is)
         return
@@ -888,6 +892,7 @@ def sleep(
     mass: wp.array(dtype=wp.float64), force: wp.array(dtype=wp.vec3d),
     torque: wp.array(dtype=wp.vec3d), n_contacts: wp.array(dtype=wp.int32),
     water_velocity: wp.array(dtype=wp.vec3d), awake_old: wp.array(dtype=wp.int32),
+    frozen: wp.array(dtype=wp.int32),
     grid: wp.uint64, reach: float, margin: wp.float64, rest_speed: wp.float64,
     rest_force: wp.float64, g: wp.float64,
     n_planes: int, plane_point: wp.array(dtype=wp.vec3d), plane_normal: wp.array(dtype=wp.vec3d),
@@ -904,9 +909,12 @@ def sleep(
     rest_force m g (the floating equilibrium); otherwise it is awake. The margin covers
     how far anything can move between two checks, so no contact is missed; the only change
     to the result is that a sleeping floe's residual motion (below rest_speed) and residual
-    force (below rest_force m g) are dropped.
+    force (below rest_force m g) are dropped. A frozen floe stays asleep whatever stirs it.
     """
     i = wp.tid()
+    if frozen[i] == 1:     # held for good (FloeDEM.freeze): nothing wakes it
+        awake[i] = 0
+        return
     xi = x[i]
     ri = radius[i]
     stirred = int(0)
@@ -943,15 +951,20 @@ def classify(
     n_planes: int, plane_point: wp.array(dtype=wp.vec3d), plane_normal: wp.array(dtype=wp.vec3d),
     plane_velocity: wp.array(dtype=wp.vec3d), has_mesh: int, mesh_motion: wp.array(dtype=wp.vec3d),
     mesh_orientation: wp.array(dtype=wp.quatd), mesh_box: wp.array(dtype=wp.vec3d),
-    mesh: wp.uint64, fine: wp.array(dtype=wp.int32),
+    mesh: wp.uint64, awake: wp.array(dtype=wp.int32), fine: wp.array(dtype=wp.int32),
 ):
     """Multirate stepping (the idea of multiple-time-step DEM, e.g. Tuckerman, Berne &
     Martyna 1992, J. Chem. Phys. 97: 1990, applied by distance): a floe in contact, or
     within `margin` (what anything can travel in one coarse step) of another floe or a
     body, takes the short contact step; every other floe feels only water and buoyancy
     until the next check and takes the long step those allow. No contact can start
-    between checks without both floes on the short step."""
+    between checks without both floes on the short step. A floe asleep is stepped at
+    neither rate; it is put on the short step unclassified, so a check that wakes it
+    later in the long step leaves it on the safe side."""
     i = wp.tid()
+    if awake[i] == 0:
+        fine[i] = 1
+        return
     xi = x[i]
     ri = radius[i]
     near = int(0)

@@ -84,6 +84,20 @@ def yaw_quaternion(yaw):
                      np.cos(0.5 * yaw)], axis=-1)
 
 
+def contact_law(c: ContactSettings, h_min_m: float) -> ContactLaw:
+    """The kernels' contact constants from the settings (h_min_m: the thinnest floe)."""
+    law = ContactLaw()
+    law.hertz = 1 if c.model == "hertz" else 0
+    law.k_floe, law.k_body = calibration.normal_stiffnesses(
+        c.model, c.stiffness_from, c.normal_stiffness_n_m, c.youngs_modulus_pa, c.poisson_ratio,
+        h_min_m)
+    law.kt_ratio = calibration.tangential_ratio(c.poisson_ratio)
+    law.damping = calibration.damping_factor(c.model, c.restitution)
+    law.mu_floe = c.friction_ice_ice
+    law.mu_body = c.friction_ice_body
+    return law
+
+
 def default_device() -> str:
     return "cuda:0" if wp.is_cuda_available() else "cpu"
 
@@ -136,6 +150,8 @@ class FloeDEM:
         self.thickness = wp.array(thick, dtype=f64, device=d)
         self.area = wp.array(area, dtype=f64, device=d)
         self.fixed = wp.zeros(n, dtype=wp.int32, device=d)
+        self.frozen = wp.zeros(n, dtype=wp.int32, device=d)   # see `freeze`
+        self._frozen_np = np.zeros(n, bool)
         self.awake = wp.ones(n, dtype=wp.int32, device=d)
         self._awake_old = wp.ones(n, dtype=wp.int32, device=d)
         # multirate: 1 = near a contact, on the short step (all, until the first check)
@@ -143,8 +159,8 @@ class FloeDEM:
         self.coarse_ratio = 1      # short steps per long step (1: one rate)
         self._computed = wp.ones(n, dtype=wp.int32, device=d)  # forces computed last step
         self._no_ids = wp.zeros(1, dtype=wp.int32, device=d)
-        self._ids = wp.zeros(64, dtype=wp.int32, device=d)   # the listed floes (capacity)
-        self._recorded = {}
+        self._ids = wp.zeros(65, dtype=wp.int32, device=d)   # the listed floes: count, ids
+        self._short_graphs = {}
         # CPU: the short steps run over a host-made list of the floes on them (launch cost
         # grows with the launch's size there); GPU: over all floes, in a captured graph
         self.compact_short_steps = wp.get_device(d).is_cpu
@@ -218,33 +234,14 @@ class FloeDEM:
 
     # ---- contact constants and time step
     def _contact_law(self) -> ContactLaw:
-        c = self.contact
-        law = ContactLaw()
-        law.hertz = 1 if c.model == "hertz" else 0
-        if c.model == "hertz" or c.stiffness_from == "modulus":
-            e_ice = calibration.effective_modulus(c.youngs_modulus_pa, c.poisson_ratio, False)
-            e_body = calibration.effective_modulus(c.youngs_modulus_pa, c.poisson_ratio, True)
-            if c.model == "hertz":
-                law.k_floe, law.k_body = 4.0 / 3.0 * e_ice, 4.0 / 3.0 * e_body
-            else:
-                # Linear law from E: K = (pi/4) E* h, with the thinnest floe's thickness.
-                h = float(self._np["thickness"].min()) if self.n else 1.0
-                law.k_floe, law.k_body = math.pi / 4 * e_ice * h, math.pi / 4 * e_body * h
-        else:
-            law.k_floe = law.k_body = c.normal_stiffness_n_m
-        law.kt_ratio = calibration.tangential_ratio(c.poisson_ratio)
-        law.damping = calibration.damping_factor(c.model, c.restitution)
-        law.mu_floe = c.friction_ice_ice
-        law.mu_body = c.friction_ice_body
-        return law
+        h_min = float(self._np["thickness"].min()) if self.n else 1.0
+        return contact_law(self.contact, h_min)
 
     def contact_stiffness(self) -> float:
         """The largest normal stiffness (N/m) a contact can have (Hertz: at 5 % of h)."""
-        k = max(self._law.k_floe, self._law.k_body)
-        if self._law.hertz:
-            r = self.radius_max
-            k = calibration.hertz_reference_stiffness(k * math.sqrt(r), float(self._np["thickness"].max()))
-        return k
+        h_max = float(self._np["thickness"].max()) if self.n else 1.0
+        return calibration.max_stiffness(self.contact.model, self._law.k_floe, self._law.k_body,
+                                         self.radius_max, h_max)
 
     def heave_omega(self) -> np.ndarray:
         """Each floe's heave frequency sqrt(rho_w g / (rho_i h)) (rad/s)."""
@@ -365,6 +362,21 @@ class FloeDEM:
         self._mesh_from = self.steps
         return out
 
+    def freeze(self, mask: np.ndarray) -> int:
+        """Hold the floes of `mask` still where they are for the rest of the run: they are
+        no longer stepped and nothing wakes them, while floes that reach them still meet
+        them as fixed obstacles (a cut-off of the simulated domain: see
+        dem.freeze_behind_stern_m). Returns how many floes are frozen in all."""
+        new = np.asarray(mask, bool) & ~self._frozen_np
+        if new.any():
+            self._frozen_np |= new
+            self.frozen.assign(self._frozen_np.astype(np.int32))
+            for arr, value in ((self.awake, 0), (self.v, 0.0), (self.w, 0.0)):
+                host = arr.numpy()
+                host[new] = value
+                arr.assign(host)
+        return int(self._frozen_np.sum())
+
     # ---- stepping
     def step(self, n_steps: int = 1) -> None:
         """Advance n_steps, one launch sequence at a time (the host may act in between)."""
@@ -402,61 +414,56 @@ class FloeDEM:
         self.step(n_steps % per_graph)
 
     def _run_compacted(self, n_steps: int) -> None:
-        """Multirate without graphs (the CPU's way): each long step's first short step runs
-        over every floe; the classification then lists the awake floes on the short step,
-        and the other short steps run over that list alone, on the grid of the long
+        """Multirate without CUDA graphs (the CPU's way): each long step's first short step
+        runs over every floe; the classification then lists the awake floes on the short
+        step, and the other short steps run over that list alone, on the grid of the long
         step's start (the query widened by what a floe can travel in one long step), by
-        replaying launches recorded once (a launch's set-up costs more than the work
-        of a few dozen floes)."""
+        replaying a CPU graph of them (Python's cost per launch is more than the work of a
+        few dozen floes). The list is a device array, its length first, so one graph per
+        parity of the long step's start serves every list."""
         m = self.coarse_ratio
         for _ in range(n_steps // m):
             self._step_once()
             ids = np.flatnonzero((self.fine.numpy() == 1) & (self.awake.numpy() == 1))
-            if len(ids) > self._ids.shape[0]:
-                self._ids = wp.zeros(2 * len(ids), dtype=wp.int32, device=self.device)
-                self._recorded = {}
-            if len(ids):
-                self._ids.assign(np.pad(ids.astype(np.int32), (0, self._ids.shape[0] - len(ids))))
+            if len(ids) + 1 > self._ids.shape[0]:
+                self._ids = wp.zeros(2 * len(ids) + 1, dtype=wp.int32, device=self.device)
+                self._short_graphs = {}
+            listed = np.zeros(self._ids.shape[0], np.int32)
+            listed[0] = len(ids)
+            listed[1:len(ids) + 1] = ids
+            self._ids.assign(listed)
+            parity = self.steps % 2
+            if parity not in self._short_graphs:
+                self._short_graphs[parity] = self._capture_short_steps(parity)
+            wp.capture_launch(self._short_graphs[parity])
             for _ in range(m - 1):
-                parity = self.steps % 2
-                if parity not in self._recorded:
-                    self._recorded[parity] = self._record_short_step(parity)
-                forces, mesh, moves = self._recorded[parity]
-                forces.set_dim(len(ids))
-                moves.set_dim(len(ids))
-                self.body_force.zero_()
-                self.body_torque.zero_()
-                if len(ids):
-                    forces.launch()
-                if mesh is not None:
-                    mesh.launch()
-                if len(ids):
-                    moves.launch()
-                if self.track_energy:
-                    self.dissipated_j += float(self.dissipation_step.numpy()[ids].sum())
-                    self.body_work_j += float(self.body_power.numpy()[ids].sum()) * self.dt
                 self.time += self.dt
                 self.steps += 1
         self.step(n_steps % m)
 
-    def _record_short_step(self, parity: int):
-        """The launches of a listed short step, recorded for replay (history buffers by
-        the step's parity)."""
+    def _capture_short_steps(self, parity: int):
+        """A CPU graph of a long step's m - 1 listed short steps, the first of them of
+        `parity` (the contact histories alternate by the step's parity)."""
         widen = CULL_SPEED_LIMIT_M_S * self.dt * self.coarse_ratio
-        return self._step_launches(parity, True, 1, self._ids, 1,
-                                   float(2.0 * self.radius_max + widen), record=True)
+        capacity = self._ids.shape[0] - 1
+        with wp.ScopedCapture(device=self.device) as capture:
+            for s in range(self.coarse_ratio - 1):
+                self.body_force.zero_()
+                self.body_torque.zero_()
+                self._step_launches((parity + s) % 2, True, capacity, self._ids, 1,
+                                    float(2.0 * self.radius_max + widen))
+        return capture.graph
 
     def _step_launches(self, parity: int, fine_only: bool, dim: int, id_list, use_ids: int,
-                       query_radius: float, record: bool = False):
-        """Launch (or, with `record`, record for replay) one step's kernels: the floes'
-        forces, the mesh's advance, the floes' integration. Returns the three launches
-        when recorded (the mesh's is None without a mesh)."""
+                       query_radius: float) -> None:
+        """Launch one step's kernels: the floes' forces, the mesh's advance, the floes'
+        integration (over `id_list`, its length first, with use_ids)."""
         old, new = self._hist[parity], self._hist[1 - parity]
         dt, m = self.dt, self.coarse_ratio
         has_mesh = 1 if self.mesh is not None else 0
         mesh_id = self.mesh.id if has_mesh else wp.uint64(0)
         fine_flag = 1 if fine_only else 0
-        forces = wp.launch(floe_forces, dim=dim, device=self.device, record_cmd=record, inputs=[
+        wp.launch(floe_forces, dim=dim, device=self.device, inputs=[
             self.x, self.q, self.v, self.w, self.mass, self.n_sides, self.radius,
             self.thickness, self.area, self.water_velocity, self.external_force, self.awake,
             self.fine, fine_flag, self._computed, id_list, use_ids, self.grid.id,
@@ -471,18 +478,16 @@ class FloeDEM:
             self.body_power, self.max_depth, self.n_contacts, self.body_force, self.body_torque,
             self.loss_force, self.loss_torque, self.loss_body,
             wp.float64(self.zone_x), self.zone_force, self.mesh_contacts])
-        mesh = None
         if has_mesh:
-            mesh = wp.launch(advance_mesh, dim=1, device=self.device, record_cmd=record, inputs=[
+            wp.launch(advance_mesh, dim=1, device=self.device, inputs=[
                 self.mesh_motion, self.mesh_orientation, self.body_force, self.body_torque,
                 len(self.planes), self.mesh_wrench_sum,
                 wp.float64(dt if self.mesh_moving else 0.0)])
-        moves = wp.launch(integrate, dim=dim, device=self.device, record_cmd=record, inputs=[
+        wp.launch(integrate, dim=dim, device=self.device, inputs=[
             self.x, self.q, self.v, self.w, self.x32, self.mass, self.inertia, self.fixed,
             self.awake, self.fine, fine_flag, wp.float64(m), id_list, use_ids, self.force,
             self.torque, wp.float64(dt), self.loss_force, self.loss_torque, self.loss_body,
             self.dissipation_step])
-        return forces, mesh, moves
 
     def _capture(self, graph_steps: int) -> None:
         """Record `graph_steps` steps in a CUDA graph. Where the hash grid's rebuild cannot be
@@ -524,9 +529,10 @@ class FloeDEM:
         if fine_only is None:
             fine_only = self.steps % m != 0
         if sleep_check is None:   # step by step: every cull_interval steps, on a long step's start
-            if m > 1:
+            if m > 1:   # on a long step's start, every cull_interval steps or so
                 self._sleep_gap = max(self._sleep_gap, m)
-                sleep_check = self.cull and not fine_only
+                every = max(1, self.cull_interval // m)
+                sleep_check = self.cull and not fine_only and (self.steps // m) % every == every - 1
             else:
                 sleep_check = self.cull and (self.steps + 1) % self.cull_interval == 0
         if self.n and not self._capturing_outside():
@@ -538,7 +544,8 @@ class FloeDEM:
                 float(2.0 * self.radius_max + margin + self._query_margin), wp.float64(margin),
                 len(self.planes), self._plane_point, self._plane_normal, self._plane_velocity,
                 1 if self.mesh is not None else 0, self.mesh_motion, self.mesh_orientation,
-                self.mesh_box, self.mesh.id if self.mesh is not None else wp.uint64(0), self.fine])
+                self.mesh_box, self.mesh.id if self.mesh is not None else wp.uint64(0), self.awake,
+                self.fine])
         self.body_force.zero_()
         self.body_torque.zero_()
         self._step_launches(self.steps % 2, fine_only, self.n, self._no_ids, 0,
@@ -566,7 +573,8 @@ class FloeDEM:
         margin = self.cull_margin_m()
         wp.launch(sleep, dim=self.n, device=self.device, inputs=[
             self.x, self.v, self.w, self.radius, self.thickness, self.mass, self.force,
-            self.torque, self.n_contacts, self.water_velocity, self._awake_old, self.grid.id,
+            self.torque, self.n_contacts, self.water_velocity, self._awake_old, self.frozen,
+            self.grid.id,
             float(2.0 * self.radius_max + margin), wp.float64(margin),
             wp.float64(self.rest_speed_m_s), wp.float64(self.rest_force_fraction), wp.float64(GRAVITY),
             len(self.planes), self._plane_point, self._plane_normal, self._plane_velocity,

@@ -603,6 +603,19 @@ $defs:
           0.2 % of V1's tow speed; under quadratic drag a floe at that speed would drift a
           few centimetres over a whole run. The skipped floes are most of the field, so this
           sets the cost of a run far more than the floe count does.
+      freeze_behind_stern_m:
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        maximum: 10000
+        default: null
+        description: >
+          Tow mode only: floes the stern has left more than this far behind (along the
+          course) are frozen, held where they are and no longer stepped, for the rest of
+          the run; floes ahead of them still meet them as fixed obstacles. A long channel
+          tow then costs the same per second at its end as at its start, instead of
+          stepping the whole wake, whose floes drift back into the ship's track between
+          the walls at a few mm/s for tens of seconds and never come to rest. null: none
+          are frozen. configs/paper.yaml shows that V1's resistance does not feel it.
       max_overlap_fraction:
         type: number
         exclusiveMinimum: 0
