@@ -1,5 +1,6 @@
 # The study config, validated and expanded into cases (solver.config does the work).
 import json
+import math
 import re
 import shutil
 import sys
@@ -46,6 +47,14 @@ def run_params(wildcards):
     case = dict(CASES[wildcards.case])
     case.pop("description", None)
     return canonical(case)
+
+
+def work_priority(wildcards):
+    """Longest jobs first (solver/schedule.py), so no core idles at the end: log-scaled to
+    0-100, as Snakemake's scheduler weighs priorities in a linear programme."""
+    from solver.schedule import work_estimate
+
+    return round(10 * math.log10(1.0 + work_estimate(CASES[wildcards.case])))
 
 
 def openwater_run(wildcards):

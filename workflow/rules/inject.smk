@@ -4,6 +4,7 @@ rule inject:
         "results/{study}/{case}/ice.nc",
     params:
         case=ice_params,
+    priority: work_priority
     log:
         "results/{study}/logs/inject/{case}.log",
     benchmark:

@@ -21,6 +21,7 @@ rule simulate:
         gpu=GPU_PER_SIMULATE,
         runtime=60,
         mem_mb=4000,
+    priority: work_priority
     log:
         "results/{study}/logs/simulate/{case}.log",
     benchmark:
