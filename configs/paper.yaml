@@ -49,6 +49,12 @@ base:
     poisson_ratio: 0.3
     friction_ice_hull: 0.1      # Finnish-Swedish Ice Class Rules value
   ship: {}                      # the reference ship: the schema's defaults (STUDY.md)
+  # The DEM step: 0.2 / omega_max, 0.1 of the stability limit 2 / omega_max and about 11
+  # steps per contact. The two half-step cases below check it (at 0.1 before this
+  # study's runs, V1 and the R 35 deg turn moved by 0.6 % and 1.6 % at half the step);
+  # so did E 203.3 MPa, the stiffest: tactical diameter 37.214 m and steady speed 0.8346
+  # m/s at 0.2, 37.21 m and 0.834 m/s at 0.1.
+  dem: {time_step_safety: 0.2}
   manoeuvre:
     mode: turn
     approach_speed_m_s: 1.22    # prescribed until the rudder starts, then self-propelled
@@ -70,40 +76,49 @@ cases:
       packing: {method: lattice, relax_sweeps: 2, jitter: 0.5}
       # The channel's width and walls are not stated: the one thing (with at most one
       # ice-water coefficient) STUDY.md lets us fit to the HSVA resistance, 42.414 N.
-      # Mean resistance over 17-42 s, +- its batch-means standard error (CPU runs of
+      # Mean resistance, +- its batch-means standard error, by width (CPU runs of
       # benchmarks/case_timing.py --set ice.region.width_m=W --set ice.region.walls=B):
       #   2.2 m, no walls: 16.6 +- 0.23 N (floes escape sideways; the hull flow helps them)
       #   1.8 m, walls:    stopped at 41 s (floes jammed between hull and wall blew up)
       #   2.2 m, walls:    168 +- 10.2 N
       #   2.8 m, walls:    87.5 +- 3.9 N
       #   3.4 m, walls:    56.1 +- 2.1 N
-      # (those four before floes could raft; the next with rafting, a fresh-clone study run)
-      #   3.8 m, walls:    35.5 +- 1.06 N (half the step: 35.75 +- 1.28 N), 10 790 floes
-      #   3.8 m, walls, with the hull flow's sources smoothed near the hull (fresh-clone
-      #                    study run): 36.3 +- 1.24 N (half the step: 36.1 +- 1.09 N)
-      # 3.8 m was the log-linear fit through 2.8 and 3.4 m; it gives 14 % less than HSVA.
-      # Log-linear between 3.4 and 3.8 m, 42.4 N falls near 3.65 m: the next width to run,
-      # in a longer channel (the standard error is 3.4 % over this 25 s window; under 2 %
-      # needs (3.4 / 2)^2 = 2.9 times the window). Until then 3.8 m, the width that was run.
-      # 20 m ahead of the bow (at x = 3.79 m) gives 42 s of towing at 0.474 m/s.
-      region: {kind: channel, width_m: 3.8, length_m: 20.0, start_x_m: 4.0, walls: true}
+      # (those over 17-42 s of a 20 m channel, before floes could raft; the next with
+      # rafting and the hull flow's sources smoothed near the hull)
+      #   3.8 m, walls:    36.3 +- 1.24 N over 17-42 s (half the step: 36.1 +- 1.09 N)
+      #   3.7 m, walls:    RESULT_3_7 over 17-100 s of the 48 m channel below
+      #   3.65 m, walls:   RESULT_3_65 over 17-100 s
+      # WIDTH_CHOICE
+      # The channel: 48 m ahead of the bow (at x = 3.79 m at t = 0) holds 100 s of towing
+      # at 0.474 m/s. The whole hull is in the ice from 16.7 s (bow 7.7 m in), so the
+      # resistance is averaged over 17-100 s: 83 s, about 40 hull lengths of ice. Over
+      # 25 s the standard error was 3.4 %; under 2 % needs (3.4 / 2)^2 = 2.9 times that.
+      region: {kind: channel, width_m: 3.65, length_m: 48.0, start_x_m: 4.0, walls: true}
       ice_free_patch: null
-    # The bow (x = 3.79 m at t = 0) reaches the channel at 0.4 s and leaves it at 42.6 s;
-    # the whole hull is in the ice from 16.7 s (bow 7.7 m in), so the resistance is
-    # averaged from 17 s to the end, 42 s: 25 s, about 25 floe lengths per metre of hull.
-    manoeuvre: {mode: tow, tow_speed_m_s: 0.474, duration_s: 42, averaging_start_s: 17}
+    manoeuvre: {mode: tow, tow_speed_m_s: 0.474, duration_s: 100, averaging_start_s: 17}
+    # The wake behind the stern drifts back into the track between the walls at a few
+    # mm/s and never comes to rest; stepping all of it made a run's cost grow with the
+    # square of its length. Floes 3 m (0.4 Lpp) behind the stern are frozen instead: at
+    # 3.8 m over 17-42 s that gave 36.44 +- 1.09 N against 36.28 +- 1.24 N unfrozen, a
+    # difference of 0.4 %, an eighth of a standard error.
+    dem: {freeze_behind_stern_m: 3.0}
   V2:
     reference_case: V2
     description: 35 deg turning circle in open water.
     ice: null
   # Time-step convergence (the study's grid study, here the DEM step): V1 and the R 35 deg
-  # turn again at half the default step (time_step_safety 0.1 -> 0.05). The summary's
-  # resistance and tactical diameter of these against V1 and rudder-35deg are the check.
+  # turn again at half the step. The summary's resistance and tactical diameter of these
+  # against V1 and rudder-35deg are the check. V1's step is 2.5 ms at time_step_safety
+  # 0.2 and 1.25 ms at 0.1. The R field's is 5 ms at both 0.2 and 0.1 (its heave sets it,
+  # capped at half the 10 ms coupling interval), so its half is time_step_safety 0.05,
+  # 2.5 ms. V1 at half the step runs the same field over 17-42 s only (its cost doubles
+  # with the step count); its mean has the larger standard error, about 3 %.
   V1-half-step:
     <<: *V1
     reference_case: ""
-    description: V1 at half the DEM time step (convergence check).
-    dem: {time_step_safety: 0.05}
+    description: V1 at half the DEM time step, over 17-42 s (convergence check).
+    manoeuvre: {mode: tow, tow_speed_m_s: 0.474, duration_s: 42, averaging_start_s: 17}
+    dem: {freeze_behind_stern_m: 3.0, time_step_safety: 0.1}
   rudder-35deg-half-step:
     description: The R 35 deg turn at half the DEM time step (convergence check).
     dem: {time_step_safety: 0.05}
