@@ -86,16 +86,21 @@ cases:
       # (those over 17-42 s of a 20 m channel, before floes could raft; the next with
       # rafting and the hull flow's sources smoothed near the hull)
       #   3.8 m, walls:    36.3 +- 1.24 N over 17-42 s (half the step: 36.1 +- 1.09 N)
-      #   3.7 m, walls:    RESULT_3_7 over 17-100 s of the 48 m channel below
-      #   3.65 m, walls:   RESULT_3_65 over 17-100 s
-      # WIDTH_CHOICE
-      # The channel: 48 m ahead of the bow (at x = 3.79 m at t = 0) holds 100 s of towing
-      # at 0.474 m/s. The whole hull is in the ice from 16.7 s (bow 7.7 m in), so the
-      # resistance is averaged over 17-100 s: 83 s, about 40 hull lengths of ice. Over
-      # 25 s the standard error was 3.4 %; under 2 % needs (3.4 / 2)^2 = 2.9 times that.
-      region: {kind: channel, width_m: 3.65, length_m: 48.0, start_x_m: 4.0, walls: true}
+      # Those windows were not steady. Towed for 100 s through a 48 m channel, the
+      # resistance keeps rising while brash piles up ahead of the bow between the walls,
+      # and levels off only from about 60 s (bow 30 m in). 10 s means from 17 s on:
+      #   3.65 m: 34.6 40.3 43.7 46.2 47.6 49.2 49.2 48.7 N (17-100 s: 44.9 +- 1.58 N)
+      #   3.7 m:  34.4 38.8 41.5 44.2 46.3 47.7 48.0 48.5 N (17-100 s: 43.7 +- 1.56 N)
+      # so the plateau is about 49 N at 3.65-3.7 m, 15 % above HSVA. Over 17-47 s these
+      # runs give 39.0 and 37.7 N against 36.3 N at 3.8 m: -18 N per m of width; taking
+      # the plateau to fall in proportion, 42.4 N falls near 3.95 m, the width run here
+      # (one run; the next step is a sweep of plateau means by width on the GPU).
+      # The channel: 53 m ahead of the bow (at x = 3.79 m at t = 0) holds 110 s of
+      # towing at 0.474 m/s, averaged over the plateau, 60-110 s (24 m of channel, 3 hull
+      # lengths; a standard error under 2 % needs about that).
+      region: {kind: channel, width_m: 3.95, length_m: 53.0, start_x_m: 4.0, walls: true}
       ice_free_patch: null
-    manoeuvre: {mode: tow, tow_speed_m_s: 0.474, duration_s: 100, averaging_start_s: 17}
+    manoeuvre: {mode: tow, tow_speed_m_s: 0.474, duration_s: 110, averaging_start_s: 60}
     # The wake behind the stern drifts back into the track between the walls at a few
     # mm/s and never comes to rest; stepping all of it made a run's cost grow with the
     # square of its length. Floes 3 m (0.4 Lpp) behind the stern are frozen instead: at
@@ -111,13 +116,11 @@ cases:
   # against V1 and rudder-35deg are the check. V1's step is 2.5 ms at time_step_safety
   # 0.2 and 1.25 ms at 0.1. The R field's is 5 ms at both 0.2 and 0.1 (its heave sets it,
   # capped at half the 10 ms coupling interval), so its half is time_step_safety 0.05,
-  # 2.5 ms. V1 at half the step runs the same field over 17-42 s only (its cost doubles
-  # with the step count); its mean has the larger standard error, about 3 %.
+  # 2.5 ms.
   V1-half-step:
     <<: *V1
     reference_case: ""
-    description: V1 at half the DEM time step, over 17-42 s (convergence check).
-    manoeuvre: {mode: tow, tow_speed_m_s: 0.474, duration_s: 42, averaging_start_s: 17}
+    description: V1 at half the DEM time step (convergence check).
     dem: {freeze_behind_stern_m: 3.0, time_step_safety: 0.1}
   rudder-35deg-half-step:
     description: The R 35 deg turn at half the DEM time step (convergence check).
