@@ -3,7 +3,7 @@
 #   snakemake --cores 2 --configfile configs/quick.yaml
 from snakemake.utils import min_version
 
-min_version("9.0")
+min_version("9.27")  # callable job priorities (workflow/rules/common.smk)
 
 
 # Snakemake merges a --configfile into the `configfile:` one; a study must replace the

@@ -91,13 +91,14 @@ cases:
       # and levels off only from about 60 s (bow 30 m in). 10 s means from 17 s on:
       #   3.65 m: 34.6 40.3 43.7 46.2 47.6 49.2 49.2 48.7 N (17-100 s: 44.9 +- 1.58 N)
       #   3.7 m:  34.4 38.8 41.5 44.2 46.3 47.7 48.0 48.5 N (17-100 s: 43.7 +- 1.56 N)
-      # so the plateau is about 49 N at 3.65-3.7 m, 15 % above HSVA. Over 17-47 s these
-      # runs give 39.0 and 37.7 N against 36.3 N at 3.8 m: -18 N per m of width; taking
-      # the plateau to fall in proportion, 42.4 N falls near 3.95 m, the width run here
-      # (one run; the next step is a sweep of plateau means by width on the GPU).
+      # Over the plateau, 60-100 s: 48.42 +- 0.39 N at 3.65 m and 47.58 +- 0.31 N at
+      # 3.7 m, 14 % and 12 % above HSVA, -17 N per m of width (+-10 N/m from the errors);
+      # over 17-47 s the same runs give 39.0 and 37.7 N against 36.3 N at 3.8 m, -18 N/m.
+      # On that slope 42.4 N falls near 4.0 m; 3.95 m is the width run here (one run: the
+      # next step is a sweep of plateau means by width on the GPU).
       # The channel: 53 m ahead of the bow (at x = 3.79 m at t = 0) holds 110 s of
       # towing at 0.474 m/s, averaged over the plateau, 60-110 s (24 m of channel, 3 hull
-      # lengths; a standard error under 2 % needs about that).
+      # lengths; 40 s of plateau gave a standard error under 1 %).
       region: {kind: channel, width_m: 3.95, length_m: 53.0, start_x_m: 4.0, walls: true}
       ice_free_patch: null
     manoeuvre: {mode: tow, tow_speed_m_s: 0.474, duration_s: 110, averaging_start_s: 60}

@@ -11,7 +11,7 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 PACKAGES = ("brash-turn", "numpy", "xarray", "netCDF4", "pandas", "warp-lang", "snakemake",
-            "jsonschema", "PyYAML")
+            "jsonschema", "PyYAML", "threadpoolctl")
 
 
 def git_revision() -> str:

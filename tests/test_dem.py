@@ -450,14 +450,19 @@ def test_culling_in_captured_graphs_leaves_the_result_unchanged(device):
 
 
 @pytest.mark.parametrize("device", DEVICES)
-def test_a_frozen_floe_stays_put_and_turns_back_a_floe_that_hits_it(device):
+@pytest.mark.parametrize("stiffness", [1e3, 3e4])
+def test_a_frozen_floe_stays_put_and_turns_back_a_floe_that_hits_it(device, stiffness):
     """FloeDEM.freeze (the far-wake cut-off of a channel tow): the frozen floe keeps its
     position bit for bit through a hit, with culling on and by graph replay (nothing wakes
-    it), while the floe that hits it rebounds, slower than it came: a fixed obstacle."""
-    contact = ContactSettings(restitution=0.5, friction_ice_ice=0.0)
+    it), while the floe that hits it rebounds, slower than it came: a fixed obstacle. At
+    3e4 N/m the contact step is a few times shorter than the heave step: two rates, the
+    listed short steps and the sleep check every few long steps."""
+    contact = ContactSettings(restitution=0.5, friction_ice_ice=0.0, normal_stiffness_n_m=stiffness)
     width = 2 * 0.2 * math.cos(math.pi / 4)
     dem = FloeDEM([[0.0, 0.0], [width + 0.05, 0.0]], [0.0, 0.0], [4, 4], [0.2, 0.2], H, RHO_I,
-                  water=STILL, contact=contact, device=device, dt_safety=0.05)
+                  water=STILL, contact=contact, device=device)
+    n_sub = dem.substeps(0.01, 0.1)
+    assert dem.coarse_ratio == 1 if stiffness < 1e4 else 1 < dem.coarse_ratio < dem.cull_interval
     dem.cull = True
     v = np.zeros((2, 3))
     v[1, 0] = -0.1
@@ -466,8 +471,8 @@ def test_a_frozen_floe_stays_put_and_turns_back_a_floe_that_hits_it(device):
     assert dem.freeze(np.array([True, False])) == 1     # freezing again changes nothing
     x_frozen = dem.x.numpy()[0].copy()
     hit = False
-    for _ in range(30):
-        dem.run(int(0.05 / dem.dt) // 2 * 2)
+    for _ in range(150):
+        dem.run(n_sub, graph_steps=n_sub)
         hit = hit or int(dem.n_contacts.numpy()[1]) > 0
     assert hit
     assert np.array_equal(dem.x.numpy()[0], x_frozen)

@@ -60,3 +60,29 @@ def test_run_file_round_trips_with_units_on_every_variable(far_floes_run, tmp_pa
         assert key in run.attrs
     assert run.ice_force_zone.dims == ("time", "zone", "axis")
     assert run.floe_x.sizes["floe"] == 250
+
+
+def test_a_tow_freezes_the_floes_its_stern_has_left_behind(tmp_path):
+    """dem.freeze_behind_stern_m through the coupled loop: at every snapshot no more floes
+    are frozen than lie behind the line (frozen floes stay put and the line only moves on),
+    some are by the end, and the floes well behind it at a snapshot have not moved at the
+    next one (bit for bit)."""
+    case = copy.deepcopy(load_study("configs/quick.yaml").cases["V1"])
+    case["ice"]["region"]["length_m"] = 0.8
+    freeze_m, speed = 0.3, 1.0
+    case["manoeuvre"].update(tow_speed_m_s=speed, duration_s=11.0)
+    case["dem"]["freeze_behind_stern_m"] = freeze_m
+    case["output"]["snapshot_interval_s"] = 1.0
+    ice = inject_case(copy.deepcopy(case), tmp_path / "ice.nc")
+    run = simulate_case(case, ice, None, device="cpu")
+    # the stern's x: midship x0 less half the length (heading 0 in a tow)
+    line = run.x0.values - 0.5 * run.attrs["lpp_m"] - freeze_m
+    stern = np.interp(run.snapshot_time.values, run.time.values, line)
+    x, y = run.floe_x.values, run.floe_y.values
+    frozen = np.interp(run.snapshot_time.values, run.time.values, run.floes_frozen.values)
+    assert (frozen <= (x < stern[:, None]).sum(axis=1)).all()
+    assert frozen[0] == 0 and run.floes_frozen.values[-1] > 10
+    behind = x[-2] < stern[-2] - 0.05          # well behind the line at the last but one
+    assert behind.sum() > 10
+    assert np.array_equal(x[-1][behind], x[-2][behind])
+    assert np.array_equal(y[-1][behind], y[-2][behind])

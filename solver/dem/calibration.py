@@ -101,8 +101,9 @@ def normal_stiffnesses(model: str, stiffness_from: str, spring_n_m: float,
         return spring_n_m, spring_n_m
     e_ice = effective_modulus(youngs_modulus_pa, poisson, False)
     e_body = effective_modulus(youngs_modulus_pa, poisson, True)
-    factor = 4.0 / 3.0 if model == "hertz" else math.pi / 4 * h_min_m
-    return factor * e_ice, factor * e_body
+    if model == "hertz":
+        return 4.0 / 3.0 * e_ice, 4.0 / 3.0 * e_body
+    return math.pi / 4 * e_ice * h_min_m, math.pi / 4 * e_body * h_min_m
 
 
 def max_stiffness(model: str, k_floe: float, k_body: float, r_max_m: float,

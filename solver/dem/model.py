@@ -266,6 +266,8 @@ class FloeDEM:
         if not multirate or self.n == 0:
             self.coarse_ratio, self.dt = 1, interval_s / n_fine
             return n_fine
+        self._short_graphs = {}    # the step and the rates are baked into the graphs
+        self._graph_request = None
         n_coarse = max(2, math.ceil(interval_s * float(self.heave_omega().max()) / safety - 1e-9))
         n_coarse += n_coarse % 2
         n_coarse = min(n_coarse, n_fine)   # never shorter than the contact step (a given dt stays)
@@ -296,6 +298,8 @@ class FloeDEM:
         self._plane_point.assign(np.array([p for p, _, _ in self.planes]))
 
     def _upload_planes(self):
+        self._short_graphs = {}    # new arrays: graphs made before hold the old ones
+        self._graph_request = None
         d = self.device
         pts = np.array([p for p, _, _ in self.planes] or [[0.0, 0.0, 0.0]])
         nrm = np.array([n for _, n, _ in self.planes] or [[0.0, 0.0, 1.0]])
@@ -339,6 +343,8 @@ class FloeDEM:
         self.mesh_box = wp.array(np.array([vertices.min(0), vertices.max(0)]), dtype=wp.vec3d,
                                  device=self.device)
         self._alloc_body_wrench()
+        self._short_graphs = {}
+        self._graph_request = None
         return self.mesh_body_id
 
     def set_mesh_pose(self, position, quat_xyzw, velocity=(0.0, 0.0, 0.0), omega=(0.0, 0.0, 0.0)):
@@ -425,8 +431,10 @@ class FloeDEM:
         for _ in range(n_steps // m):
             self._step_once()
             ids = np.flatnonzero((self.fine.numpy() == 1) & (self.awake.numpy() == 1))
-            if len(ids) + 1 > self._ids.shape[0]:
-                self._ids = wp.zeros(2 * len(ids) + 1, dtype=wp.int32, device=self.device)
+            # room for twice the list; shrunk when it falls to a quarter (every listed
+            # launch runs over the whole capacity, most of its threads returning at once)
+            if len(ids) + 1 > self._ids.shape[0] or 4 * (len(ids) + 1) < self._ids.shape[0] - 64:
+                self._ids = wp.zeros(2 * len(ids) + 65, dtype=wp.int32, device=self.device)
                 self._short_graphs = {}
             listed = np.zeros(self._ids.shape[0], np.int32)
             listed[0] = len(ids)

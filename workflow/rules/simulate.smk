@@ -2,6 +2,7 @@ rule warm_kernels:
     """Compile Warp's kernels once, so parallel simulate jobs share a filled cache."""
     output:
         touch("results/{study}/.warp-kernels-warm"),
+    priority: 100  # above every case's (0-100 by work), so it compiles beside the injects
     log:
         "results/{study}/logs/warm_kernels.log",
     script:
