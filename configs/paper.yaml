@@ -94,8 +94,10 @@ cases:
       # Over the plateau, 60-100 s: 48.42 +- 0.39 N at 3.65 m and 47.58 +- 0.31 N at
       # 3.7 m, 14 % and 12 % above HSVA, -17 N per m of width (+-10 N/m from the errors);
       # over 17-47 s the same runs give 39.0 and 37.7 N against 36.3 N at 3.8 m, -18 N/m.
-      # On that slope 42.4 N falls near 4.0 m; 3.95 m is the width run here (one run: the
-      # next step is a sweep of plateau means by width on the GPU).
+      # On that slope 42.4 N falls near 4.0 m; 3.95 m is the width run here. The fresh-clone
+      # study run gave 41.38 +- 0.20 N over 60-110 s (-2.4 % against HSVA; 10 s means
+      # 40.4 41.1 41.5 41.5 42.3 N from 57 s), and 41.82 +- 0.25 N at half the step
+      # (+1.1 %). (One width on the plateau with this run; a sweep by width is next.)
       # The channel: 53 m ahead of the bow (at x = 3.79 m at t = 0) holds 110 s of
       # towing at 0.474 m/s, averaged over the plateau, 60-110 s (24 m of channel, 3 hull
       # lengths; 40 s of plateau gave a standard error under 1 %).
