@@ -263,11 +263,10 @@ class FloeDEM:
         and `coarse_ratio`; returns the short steps per interval."""
         n_fine = max(2, math.ceil(interval_s / self.dt - 1e-9))
         n_fine += n_fine % 2
+        self._drop_graphs()        # the step and the rates are baked into the graphs
         if not multirate or self.n == 0:
             self.coarse_ratio, self.dt = 1, interval_s / n_fine
             return n_fine
-        self._short_graphs = {}    # the step and the rates are baked into the graphs
-        self._graph_request = None
         n_coarse = max(2, math.ceil(interval_s * float(self.heave_omega().max()) / safety - 1e-9))
         n_coarse += n_coarse % 2
         n_coarse = min(n_coarse, n_fine)   # never shorter than the contact step (a given dt stays)
@@ -297,9 +296,14 @@ class FloeDEM:
         self.planes = [(p + v * dt, nrm, v) for p, nrm, v in self.planes]
         self._plane_point.assign(np.array([p for p, _, _ in self.planes]))
 
-    def _upload_planes(self):
-        self._short_graphs = {}    # new arrays: graphs made before hold the old ones
+    def _drop_graphs(self) -> None:
+        """Forget captured graphs: they hold the step, the rates and the arrays of when
+        they were made."""
+        self._short_graphs = {}
         self._graph_request = None
+
+    def _upload_planes(self):
+        self._drop_graphs()        # new arrays: graphs made before hold the old ones
         d = self.device
         pts = np.array([p for p, _, _ in self.planes] or [[0.0, 0.0, 0.0]])
         nrm = np.array([n for _, n, _ in self.planes] or [[0.0, 0.0, 1.0]])
@@ -343,8 +347,7 @@ class FloeDEM:
         self.mesh_box = wp.array(np.array([vertices.min(0), vertices.max(0)]), dtype=wp.vec3d,
                                  device=self.device)
         self._alloc_body_wrench()
-        self._short_graphs = {}
-        self._graph_request = None
+        self._drop_graphs()
         return self.mesh_body_id
 
     def set_mesh_pose(self, position, quat_xyzw, velocity=(0.0, 0.0, 0.0), omega=(0.0, 0.0, 0.0)):
