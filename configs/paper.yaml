@@ -53,8 +53,19 @@ base:
   # steps per contact. The two half-step cases below check it (at 0.1 before this
   # study's runs, V1 and the R 35 deg turn moved by 0.6 % and 1.6 % at half the step);
   # so did E 203.3 MPa, the stiffest: tactical diameter 37.214 m and steady speed 0.8346
-  # m/s at 0.2, 37.21 m and 0.834 m/s at 0.1.
-  dem: {time_step_safety: 0.2}
+  # m/s at 0.2, 37.21 m and 0.834 m/s at 0.1 (and 37.220 m, 0.8350 m/s at 0.4). Twice
+  # the step is too long for V1: at 0.4 (5 ms) its plateau fell 8.6 %, 37.81 +- 0.23 N
+  # against 41.38 +- 0.20 N at 0.2 (CPU; 38.0 against 40.8 N on an H100).
+  #
+  # The far field frozen: floes more than 4 m (about half a hull length) from the hull's
+  # waterline rectangle are held still and no longer stepped, and let go when the hull
+  # comes back within 4 m. A turn's wake keeps drifting at about 1 cm/s and never comes
+  # to rest; in the R 35 deg turn the floes stepped grew from 1 200 at 30 s to 3 700 at
+  # the end, 2 600 of them more than 4 m from the hull. Frozen, the R 35 deg turn ran in
+  # 120 s instead of 456 s (CPU) and gave tactical diameter 31.78 m, steady speed 0.522
+  # m/s and ice resistance 34.9 +- 3.6 N, within the spread of unfrozen runs (CPU 31.11 m,
+  # 0.486 m/s, 37.2 +- 3.3 N; H100 32.17 m, 0.528 m/s, 33.7 +- 2.9 N).
+  dem: {time_step_safety: 0.2, freeze_beyond_hull_m: 4.0}
   manoeuvre:
     mode: turn
     approach_speed_m_s: 1.22    # prescribed until the rudder starts, then self-propelled
@@ -94,22 +105,25 @@ cases:
       # Over the plateau, 60-100 s: 48.42 +- 0.39 N at 3.65 m and 47.58 +- 0.31 N at
       # 3.7 m, 14 % and 12 % above HSVA, -17 N per m of width (+-10 N/m from the errors);
       # over 17-47 s the same runs give 39.0 and 37.7 N against 36.3 N at 3.8 m, -18 N/m.
-      # On that slope 42.4 N falls near 4.0 m; 3.95 m is the width run here. The fresh-clone
-      # study run gave 41.38 +- 0.20 N over 60-110 s (-2.4 % against HSVA; 10 s means
-      # 40.4 41.1 41.5 41.5 42.3 N from 57 s), and 41.82 +- 0.25 N at half the step
-      # (+1.1 %). (One width on the plateau with this run; a sweep by width is next.)
-      # The channel: 53 m ahead of the bow (at x = 3.79 m at t = 0) holds 110 s of
-      # towing at 0.474 m/s, averaged over the plateau, 60-110 s (24 m of channel, 3 hull
-      # lengths; 40 s of plateau gave a standard error under 1 %).
+      # On that slope 42.4 N falls near 4.0 m; 3.95 m is the width run here. A study run
+      # towed 110 s gave 41.38 +- 0.20 N over 60-110 s (-2.4 % against HSVA; 10 s means
+      # 40.9 40.8 41.7 41.9 41.6 N from 60 s) and 41.82 +- 0.25 N at half the step
+      # (+1.1 %); over 60-90 s the same runs give 41.15 +- 0.25 and 41.43 +- 0.33 N.
+      # Plateau by width (H100 runs of the 110 s tow, means of the 10 s means over
+      # 57-107 s): 3.85 m 43.98 N, 3.95 m 40.78 N, 4.05 m 39.62 N, -22 N per m of width.
+      # The channel: 53 m ahead of the bow (at x = 3.79 m at t = 0) holds the pile that
+      # the bow pushes 4-8 m ahead of it; the tow lasts 90 s at 0.474 m/s and is averaged
+      # over the plateau, 60-90 s (14 m of channel, 2 hull lengths, standard error 0.6 %).
       region: {kind: channel, width_m: 3.95, length_m: 53.0, start_x_m: 4.0, walls: true}
       ice_free_patch: null
-    manoeuvre: {mode: tow, tow_speed_m_s: 0.474, duration_s: 110, averaging_start_s: 60}
+    manoeuvre: {mode: tow, tow_speed_m_s: 0.474, duration_s: 90, averaging_start_s: 60}
     # The wake behind the stern drifts back into the track between the walls at a few
     # mm/s and never comes to rest; stepping all of it made a run's cost grow with the
     # square of its length. Floes 3 m (0.4 Lpp) behind the stern are frozen instead: at
     # 3.8 m over 17-42 s that gave 36.44 +- 1.09 N against 36.28 +- 1.24 N unfrozen, a
-    # difference of 0.4 %, an eighth of a standard error.
-    dem: {freeze_behind_stern_m: 3.0}
+    # difference of 0.4 %, an eighth of a standard error. The base case's freeze beyond
+    # 4 m of the hull is off here: the pile ahead of the bow reaches 8 m.
+    dem: {freeze_behind_stern_m: 3.0, freeze_beyond_hull_m: null}
   V2:
     reference_case: V2
     description: 35 deg turning circle in open water.
@@ -124,7 +138,7 @@ cases:
     <<: *V1
     reference_case: ""
     description: V1 at half the DEM time step (convergence check).
-    dem: {freeze_behind_stern_m: 3.0, time_step_safety: 0.1}
+    dem: {freeze_behind_stern_m: 3.0, freeze_beyond_hull_m: null, time_step_safety: 0.1}
   rudder-35deg-half-step:
     description: The R 35 deg turn at half the DEM time step (convergence check).
     dem: {time_step_safety: 0.05}

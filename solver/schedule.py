@@ -8,13 +8,8 @@ its Snakemake `priority`; only the order matters.
 
 from __future__ import annotations
 
-import math
-
 from .dem import calibration
 from .ice.injector import check_ice
-
-GRAVITY = 9.81
-
 
 # Floes within this of the hull (m) are counted as the ones on the contact step.
 NEAR_HULL_M = 1.0
@@ -42,7 +37,7 @@ def work_estimate(case: dict) -> float:
         contact["model"], contact["stiffness_from"], contact["normal_stiffness_N_m"],
         contact["youngs_modulus_MPa"] * 1e6, contact["poisson_ratio"], h)
     k = calibration.max_stiffness(contact["model"], k_floe, k_body, shape.circumradius_m, h)
-    heave = math.sqrt(case["water"]["density_kg_m3"] * GRAVITY / (ice["density_kg_m3"] * h))
+    heave = float(calibration.heave_omega(case["water"]["density_kg_m3"], ice["density_kg_m3"], h))
     dt = case["dem"]["time_step_s"] or calibration.time_step(
         mass, k, heave, case["dem"]["time_step_safety"])
     return n_floes * duration_s / min(dt, 0.5 * ship_step_s)

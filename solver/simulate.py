@@ -59,7 +59,8 @@ SERIES = {  # name: (units, long_name)
     "contact_dissipation": ("J", "energy dissipated by the floes since the start (cumulative)"),
     "max_overlap": ("m", "deepest contact overlap of any floe at the sample"),
     "floes_awake": ("1", "floes stepped (not asleep or frozen) at the sample"),
-    "floes_frozen": ("1", "floes frozen in the far wake (dem.freeze_behind_stern_m) so far"),
+    "floes_frozen": ("1", "floes frozen in the far field (dem.freeze_behind_stern_m, "
+                     "dem.freeze_beyond_hull_m) at the sample"),
 }
 
 
@@ -126,6 +127,7 @@ def simulate_case(case: dict, ice: xr.Dataset | None, out_path=None, device: str
                              0.5 * cfg["propeller"]["diameter_m"], ship.rho_kg_m3, ship.lpp_m)
     device_name = dem.device if dem is not None else "cpu (no floes: ship equations only)"
     freeze_behind_m = case["dem"]["freeze_behind_stern_m"] if dem is not None else None
+    freeze_beyond_m = case["dem"]["freeze_beyond_hull_m"] if dem is not None else None
     n_frozen = 0
     out_every = max(1, int(round(case["output"]["interval_s"] / dt_s)))
     snap_every = max(1, int(round(case["output"]["snapshot_interval_s"] / dt_s)))
@@ -195,11 +197,8 @@ def simulate_case(case: dict, ice: xr.Dataset | None, out_path=None, device: str
                 loads = ship.loads(st, rudder, ship.rps if man.propelled else 0.0)
                 flow.update(pos, st.heading, st.u, st.v, st.r,
                             loads["thrust"] if man.propelled else 0.0, loads["advance_speed"])
-            if freeze_behind_m is not None and k % flow_every == 0:
-                # along the course from midship: the far wake, left behind for good
-                xy = dem.x.numpy()[:, :2] - (st.x0, st.y0)
-                along = xy[:, 0] * math.cos(st.heading) + xy[:, 1] * math.sin(st.heading)
-                n_frozen = dem.freeze(along < -0.5 * ship.lpp_m - freeze_behind_m)
+            if (freeze_behind_m is not None or freeze_beyond_m is not None) and k % flow_every == 0:
+                n_frozen = _freeze_far_field(dem, st, ship, freeze_behind_m, freeze_beyond_m)
             dem.run(n_sub, graph_steps=n_sub)
             load = dem.take_mesh_load()
             f_body = rot.T @ load["force"]
@@ -229,6 +228,26 @@ def simulate_case(case: dict, ice: xr.Dataset | None, out_path=None, device: str
     if out_path is not None:
         write_netcdf(ds, out_path)
     return ds
+
+
+def _freeze_far_field(dem, st: ShipState, ship, behind_stern_m, beyond_hull_m) -> int:
+    """Freeze the floes the ship has left behind (dem.freeze_behind_stern_m: along the
+    course, for good) or that lie farther than dem.freeze_beyond_hull_m from the hull's
+    waterline rectangle (Lpp by B about midship); release those of the second kind that
+    the hull comes back to. Returns how many floes are frozen."""
+    xy = dem.x.numpy()[:, :2] - (st.x0, st.y0)
+    c, s = math.cos(st.heading), math.sin(st.heading)
+    along = xy[:, 0] * c + xy[:, 1] * s
+    frozen = np.zeros(len(xy), bool)
+    if behind_stern_m is not None:
+        frozen |= along < -0.5 * ship.lpp_m - behind_stern_m
+    if beyond_hull_m is not None:
+        across = -xy[:, 0] * s + xy[:, 1] * c
+        gap = np.hypot(np.maximum(np.abs(along) - 0.5 * ship.lpp_m, 0.0),
+                       np.maximum(np.abs(across) - 0.5 * ship.mmg.beam_m, 0.0))
+        frozen |= gap > beyond_hull_m
+    dem.freeze(frozen)
+    return dem.release(~frozen)
 
 
 def _dataset(case, ship, rec, zone_rec, snaps, snap_t, dem, dt_s, man) -> xr.Dataset:

@@ -480,6 +480,32 @@ def test_a_frozen_floe_stays_put_and_turns_back_a_floe_that_hits_it(device, stif
     assert 0.0 < dem.v.numpy()[1, 0] < 0.1
 
 
+@pytest.mark.parametrize("device", DEVICES)
+def test_a_released_floe_is_pushed_again(device):
+    """FloeDEM.release (the far-field cut-off's return): a frozen floe let go is at rest
+    and asleep, and the next floe that hits it wakes it and pushes it on (momentum shared:
+    the pair's x momentum after the hit within 2 % of what came in, water drag in between)."""
+    contact = ContactSettings(restitution=0.5, friction_ice_ice=0.0, normal_stiffness_n_m=1e3)
+    width = 2 * 0.2 * math.cos(math.pi / 4)
+    dem = FloeDEM([[0.0, 0.0], [width + 0.05, 0.0]], [0.0, 0.0], [4, 4], [0.2, 0.2], H, RHO_I,
+                  water=STILL, contact=contact, device=device)
+    n_sub = dem.substeps(0.01, 0.1)
+    dem.cull = True
+    assert dem.freeze(np.array([True, False])) == 1
+    assert dem.release(np.array([False, True])) == 1     # not frozen: nothing to let go
+    assert dem.release(np.array([True, False])) == 0
+    assert dem.awake.numpy()[0] == 0 and dem.v.numpy()[0, 0] == 0.0
+    v = np.zeros((2, 3))
+    v[1, 0] = -0.1
+    dem.v.assign(v)
+    p_in = float(dem.mass.numpy()[1]) * -0.1
+    for _ in range(100):
+        dem.run(n_sub, graph_steps=n_sub)
+    vx = dem.v.numpy()[:, 0]
+    assert dem.awake.numpy()[0] == 1 and vx[0] < -0.01
+    assert float(dem.mass.numpy() @ vx) == pytest.approx(p_in, rel=0.02)
+
+
 def _stiff_sparse_run(multirate, device, seconds=1.5):
     """A box hull pushed at 0.3 m/s through a sparse field of stiff floes (E = 200 MPa:
     a 5e-5 s contact step, 100 times shorter than the floes' heave step)."""

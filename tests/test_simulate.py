@@ -86,3 +86,29 @@ def test_a_tow_freezes_the_floes_its_stern_has_left_behind(tmp_path):
     assert behind.sum() > 10
     assert np.array_equal(x[-1][behind], x[-2][behind])
     assert np.array_equal(y[-1][behind], y[-2][behind])
+
+
+def test_floes_far_from_the_hull_are_held_until_it_comes_back(tmp_path):
+    """dem.freeze_beyond_hull_m through the coupled loop: a tow into a short channel whose
+    far end starts beyond the distance. Floes ahead of the bow and still beyond it (by more
+    than the hull moves between two freeze updates) have not moved since the snapshot
+    before (bit for bit); every floe in the hull's path has moved by the end (released as
+    the bow came near, then pushed aside)."""
+    case = copy.deepcopy(load_study("configs/quick.yaml").cases["V1"])
+    beyond_m, speed = 0.3, 1.0
+    case["manoeuvre"].update(tow_speed_m_s=speed, duration_s=2.5)
+    case["dem"]["freeze_beyond_hull_m"] = beyond_m
+    case["output"]["snapshot_interval_s"] = 0.25
+    ice = inject_case(copy.deepcopy(case), tmp_path / "ice.nc")
+    run = simulate_case(case, ice, None, device="cpu")
+    bow = np.interp(run.snapshot_time.values, run.time.values,
+                    run.x0.values + 0.5 * run.attrs["lpp_m"])
+    x, y = run.floe_x.values, run.floe_y.values
+    ahead = x - bow[:, None]                     # heading 0: the gap ahead of the bow
+    slack = speed * case["flow"]["update_interval_s"] + 0.01
+    held = ahead[1:] > beyond_m + slack
+    assert held[0].sum() > 100 and run.floes_frozen.values[1] > 100
+    assert np.array_equal(x[1:][held], x[:-1][held]) and np.array_equal(y[1:][held], y[:-1][held])
+    path = np.abs(y[0]) < 0.25 * run.attrs["beam_m"]
+    assert path.sum() > 10 and bow[-1] > x[0][path].max() + 0.2   # the bow has passed them
+    assert (np.hypot(x[-1] - x[0], y[-1] - y[0])[path] > 0.01).all()

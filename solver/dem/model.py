@@ -21,7 +21,7 @@ REST_FORCE_FRACTION = 1e-9
 # 1.22 m/s approach speed.
 CULL_SPEED_LIMIT_M_S = 5.0
 
-GRAVITY = 9.81
+GRAVITY = calibration.GRAVITY_M_S2
 
 
 class DivergenceError(RuntimeError):
@@ -246,7 +246,7 @@ class FloeDEM:
     def heave_omega(self) -> np.ndarray:
         """Each floe's heave frequency sqrt(rho_w g / (rho_i h)) (rad/s)."""
         rho_i = self._np["mass"] / (self._np["area"] * self._np["thickness"])
-        return np.sqrt(self.water.density_kg_m3 * GRAVITY / (rho_i * self._np["thickness"]))
+        return calibration.heave_omega(self.water.density_kg_m3, rho_i, self._np["thickness"])
 
     def set_rest_speed(self, speed_m_s: float) -> None:
         """Culling thresholds from one speed: at rest below it, and in equilibrium below the
@@ -375,7 +375,8 @@ class FloeDEM:
         """Hold the floes of `mask` still where they are for the rest of the run: they are
         no longer stepped and nothing wakes them, while floes that reach them still meet
         them as fixed obstacles (a cut-off of the simulated domain: see
-        dem.freeze_behind_stern_m). Returns how many floes are frozen in all."""
+        dem.freeze_behind_stern_m and dem.freeze_beyond_hull_m), until `release`d. Returns
+        how many floes are frozen in all."""
         new = np.asarray(mask, bool) & ~self._frozen_np
         if new.any():
             self._frozen_np |= new
@@ -384,6 +385,16 @@ class FloeDEM:
                 host = arr.numpy()
                 host[new] = value
                 arr.assign(host)
+        return int(self._frozen_np.sum())
+
+    def release(self, mask: np.ndarray) -> int:
+        """Let the frozen floes of `mask` go: they stay asleep, at rest, until the next sleep
+        check finds them stirred (the way a floe at rest is woken). Returns how many floes
+        are still frozen."""
+        back = np.asarray(mask, bool) & self._frozen_np
+        if back.any():
+            self._frozen_np &= ~back
+            self.frozen.assign(self._frozen_np.astype(np.int32))
         return int(self._frozen_np.sum())
 
     # ---- stepping
@@ -417,7 +428,10 @@ class FloeDEM:
         for _ in range(n_steps // per_graph):
             if self._grid_outside_graph:
                 self.grid.build(self.x32, float(2.0 * self.radius_max))
-            wp.capture_launch(self._graph)
+            # a sleep check where the graph passes a multiple of cull_interval, as step by
+            # step does (not every graph: a short graph's checks cost more than its steps)
+            check = (self.steps + per_graph) // self.cull_interval > self.steps // self.cull_interval
+            wp.capture_launch(self._graphs[check])
             self.steps += per_graph
             self.time += per_graph * self.dt
         self.step(n_steps % per_graph)
@@ -518,12 +532,16 @@ class FloeDEM:
             self._sleep_gap = max(self._sleep_gap, length)  # before capture: the margin uses it
             try:
                 self._in_capture = True
-                with wp.ScopedCapture(device=self.device) as capture:
-                    # one sleep check per graph, at its end (a step-count test would be
-                    # recorded once and then never, or always, fire on replay)
-                    m = self.coarse_ratio
-                    for s in range(length):
-                        self._step_once(sleep_check=self.cull and s == length - m, fine_only=s % m != 0)
+                graphs = {}
+                # two graphs, with and without a sleep check at the end (`run` picks; a
+                # step-count test would be recorded once and then never, or always, fire)
+                for check in ((True, False) if self.cull else (False,)):
+                    with wp.ScopedCapture(device=self.device) as capture:
+                        m = self.coarse_ratio
+                        for s in range(length):
+                            self._step_once(sleep_check=check and s == length - m,
+                                            fine_only=s % m != 0)
+                    graphs[check] = capture.graph
                 break
             except Exception:  # noqa: BLE001 - the grid rebuild cannot be captured here
                 if outside:
@@ -531,7 +549,8 @@ class FloeDEM:
             finally:
                 self._in_capture = False
                 self.steps, self.time = steps0, time0  # capture records, it does not run
-        self._graph, self._graph_len, self._graph_request = capture.graph, length, graph_steps
+        graphs.setdefault(True, graphs[False])
+        self._graphs, self._graph_len, self._graph_request = graphs, length, graph_steps
         self._query_margin = 0.0  # the widened query is baked into the graph only
 
     def _step_once(self, sleep_check: bool | None = None, fine_only: bool | None = None):

@@ -616,6 +616,20 @@ $defs:
           stepping the whole wake, whose floes drift back into the ship's track between
           the walls at a few mm/s for tens of seconds and never come to rest. null: none
           are frozen. configs/paper.yaml shows that V1's resistance does not feel it.
+      freeze_beyond_hull_m:
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        maximum: 10000
+        default: null
+        description: >
+          Any mode: floes farther than this from the hull's waterline rectangle (Lpp by B
+          about midship) are frozen, held where they are and no longer stepped; the hull
+          coming back within this distance releases them (at rest; a contact or the water
+          wakes them). In a turn through open pack the ship's wake keeps drifting at about
+          1 cm/s and never comes to rest, so without it the floes stepped grow for the whole
+          run (from 1 200 to 3 700 in the R 35 deg turn). Their drift is dropped; the
+          floes near the hull, and so the loads on it, do not feel it (configs/paper.yaml
+          gives the check). null: none are frozen.
       max_overlap_fraction:
         type: number
         exclusiveMinimum: 0
