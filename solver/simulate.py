@@ -128,7 +128,6 @@ def simulate_case(case: dict, ice: xr.Dataset | None, out_path=None, device: str
     device_name = dem.device if dem is not None else "cpu (no floes: ship equations only)"
     freeze_behind_m = case["dem"]["freeze_behind_stern_m"] if dem is not None else None
     freeze_beyond_m = case["dem"]["freeze_beyond_hull_m"] if dem is not None else None
-    n_frozen = 0
     out_every = max(1, int(round(case["output"]["interval_s"] / dt_s)))
     snap_every = max(1, int(round(case["output"]["snapshot_interval_s"] / dt_s)))
     flow_every = max(1, int(round(case["flow"]["update_interval_s"] / dt_s)))
@@ -159,7 +158,7 @@ def simulate_case(case: dict, ice: xr.Dataset | None, out_path=None, device: str
             rudder_force_x=loads["rudder_force_x"], rudder_force_y=loads["rudder_force_y"],
             rudder_force_z=0.0, thrust=loads["thrust"], torque=loads["torque"],
             hull_contacts=acc["hull_contacts"] / n, floe_contacts=0.0, floe_kinetic_energy=0.0,
-            contact_dissipation=0.0, max_overlap=0.0, floes_awake=0.0, floes_frozen=float(n_frozen))
+            contact_dissipation=0.0, max_overlap=0.0, floes_awake=0.0, floes_frozen=0.0)
         if dem is not None:
             vals["floe_contacts"] = float(dem.n_contacts.numpy().sum())
             e = dem.energies()
@@ -167,6 +166,7 @@ def simulate_case(case: dict, ice: xr.Dataset | None, out_path=None, device: str
             vals["contact_dissipation"] = e["dissipated_j"]
             vals["max_overlap"] = float(dem.max_depth.numpy().max())
             vals["floes_awake"] = float(dem.awake.numpy().sum())
+            vals["floes_frozen"] = float(dem.n_frozen())
         for name in SERIES:
             rec[name].append(vals[name])
         zone_rec.append(acc["zone"] / n)
@@ -198,7 +198,10 @@ def simulate_case(case: dict, ice: xr.Dataset | None, out_path=None, device: str
                 flow.update(pos, st.heading, st.u, st.v, st.r,
                             loads["thrust"] if man.propelled else 0.0, loads["advance_speed"])
             if (freeze_behind_m is not None or freeze_beyond_m is not None) and k % flow_every == 0:
-                n_frozen = _freeze_far_field(dem, st, ship, freeze_behind_m, freeze_beyond_m)
+                # the far wake (along the course) or the far field (from the hull's
+                # waterline rectangle): held still, and let go when the hull comes back
+                dem.freeze_far_field((st.x0, st.y0), st.heading, 0.5 * ship.lpp_m,
+                                     0.5 * ship.mmg.beam_m, freeze_behind_m, freeze_beyond_m)
             dem.run(n_sub, graph_steps=n_sub)
             load = dem.take_mesh_load()
             f_body = rot.T @ load["force"]
@@ -228,26 +231,6 @@ def simulate_case(case: dict, ice: xr.Dataset | None, out_path=None, device: str
     if out_path is not None:
         write_netcdf(ds, out_path)
     return ds
-
-
-def _freeze_far_field(dem, st: ShipState, ship, behind_stern_m, beyond_hull_m) -> int:
-    """Freeze the floes the ship has left behind (dem.freeze_behind_stern_m: along the
-    course, for good) or that lie farther than dem.freeze_beyond_hull_m from the hull's
-    waterline rectangle (Lpp by B about midship); release those of the second kind that
-    the hull comes back to. Returns how many floes are frozen."""
-    xy = dem.x.numpy()[:, :2] - (st.x0, st.y0)
-    c, s = math.cos(st.heading), math.sin(st.heading)
-    along = xy[:, 0] * c + xy[:, 1] * s
-    frozen = np.zeros(len(xy), bool)
-    if behind_stern_m is not None:
-        frozen |= along < -0.5 * ship.lpp_m - behind_stern_m
-    if beyond_hull_m is not None:
-        across = -xy[:, 0] * s + xy[:, 1] * c
-        gap = np.hypot(np.maximum(np.abs(along) - 0.5 * ship.lpp_m, 0.0),
-                       np.maximum(np.abs(across) - 0.5 * ship.mmg.beam_m, 0.0))
-        frozen |= gap > beyond_hull_m
-    dem.freeze(frozen)
-    return dem.release(~frozen)
 
 
 def _dataset(case, ship, rec, zone_rec, snaps, snap_t, dem, dt_s, man) -> xr.Dataset:

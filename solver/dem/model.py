@@ -9,6 +9,7 @@ import numpy as np
 import warp as wp
 
 from . import calibration
+from .far_field import freeze_far_field
 from .geometry import MAX_SIDES
 from .kernels import (advance_mesh, classify, MAX_NEIGHBOURS, SAMPLES, ContactLaw, Water, floe_energy, floe_forces,
                       integrate, sleep)
@@ -151,7 +152,6 @@ class FloeDEM:
         self.area = wp.array(area, dtype=f64, device=d)
         self.fixed = wp.zeros(n, dtype=wp.int32, device=d)
         self.frozen = wp.zeros(n, dtype=wp.int32, device=d)   # see `freeze`
-        self._frozen_np = np.zeros(n, bool)
         self.awake = wp.ones(n, dtype=wp.int32, device=d)
         self._awake_old = wp.ones(n, dtype=wp.int32, device=d)
         # multirate: 1 = near a contact, on the short step (all, until the first check)
@@ -377,25 +377,44 @@ class FloeDEM:
         them as fixed obstacles (a cut-off of the simulated domain: see
         dem.freeze_behind_stern_m and dem.freeze_beyond_hull_m), until `release`d. Returns
         how many floes are frozen in all."""
-        new = np.asarray(mask, bool) & ~self._frozen_np
+        frozen = self.frozen.numpy().astype(bool)
+        new = np.asarray(mask, bool) & ~frozen
         if new.any():
-            self._frozen_np |= new
-            self.frozen.assign(self._frozen_np.astype(np.int32))
+            self.frozen.assign((frozen | new).astype(np.int32))
             for arr, value in ((self.awake, 0), (self.v, 0.0), (self.w, 0.0)):
                 host = arr.numpy()
                 host[new] = value
                 arr.assign(host)
-        return int(self._frozen_np.sum())
+        return self.n_frozen()
 
     def release(self, mask: np.ndarray) -> int:
         """Let the frozen floes of `mask` go: they stay asleep, at rest, until the next sleep
         check finds them stirred (the way a floe at rest is woken). Returns how many floes
         are still frozen."""
-        back = np.asarray(mask, bool) & self._frozen_np
+        frozen = self.frozen.numpy().astype(bool)
+        back = np.asarray(mask, bool) & frozen
         if back.any():
-            self._frozen_np &= ~back
-            self.frozen.assign(self._frozen_np.astype(np.int32))
-        return int(self._frozen_np.sum())
+            self.frozen.assign((frozen & ~back).astype(np.int32))
+        return self.n_frozen()
+
+    def freeze_far_field(self, centre_xy, heading_rad: float, half_length_m: float,
+                         half_beam_m: float, behind_m: float | None,
+                         beyond_m: float | None) -> None:
+        """On the device, without a copy to the host (a GPU run would wait for it): frozen
+        exactly the floes more than `behind_m` behind the stern along the course, or
+        farther than `beyond_m` from the hull's waterline rectangle (half_length_m by
+        half_beam_m about centre_xy); the others are released. None: that rule is off."""
+        if self.n == 0:
+            return
+        wp.launch(freeze_far_field, dim=self.n, device=self.device, inputs=[
+            self.x, wp.vec2d(*map(float, centre_xy)), wp.float64(heading_rad),
+            wp.float64(half_length_m), wp.float64(half_beam_m),
+            wp.float64(-1.0 if behind_m is None else behind_m),
+            wp.float64(-1.0 if beyond_m is None else beyond_m),
+            self.frozen, self.awake, self.v, self.w])
+
+    def n_frozen(self) -> int:
+        return int(self.frozen.numpy().sum())
 
     # ---- stepping
     def step(self, n_steps: int = 1) -> None:
