@@ -108,7 +108,9 @@ cases:
       # On that slope 42.4 N falls near 4.0 m; 3.95 m is the width run here. A study run
       # towed 110 s gave 41.38 +- 0.20 N over 60-110 s (-2.4 % against HSVA; 10 s means
       # 40.9 40.8 41.7 41.9 41.6 N from 60 s) and 41.82 +- 0.25 N at half the step
-      # (+1.1 %); over 60-90 s the same runs give 41.15 +- 0.25 and 41.43 +- 0.33 N.
+      # (+1.1 %); over 60-90 s the same runs give 41.13 +- 0.25 and 41.44 +- 0.33 N (the
+      # 90 s tow of the fresh-clone study run of c8f166e: -3.0 % and +0.7 % at half the
+      # step), and an H100 40.33 +- 0.28 N (-4.9 %; another rounding, another jam).
       # Plateau by width (H100 runs of the 110 s tow, means of the 10 s means over
       # 57-107 s): 3.85 m 43.98 N, 3.95 m 40.78 N, 4.05 m 39.62 N, -22 N per m of width.
       # The channel: 53 m ahead of the bow (at x = 3.79 m at t = 0) holds the pile that
@@ -133,7 +135,8 @@ cases:
   # against V1 and rudder-35deg are the check. V1's step is 2.5 ms at time_step_safety
   # 0.2 and 1.25 ms at 0.1. The R field's is 5 ms at both 0.2 and 0.1 (its heave sets it,
   # capped at half the 10 ms coupling interval), so its half is time_step_safety 0.05,
-  # 2.5 ms.
+  # 2.5 ms. The fresh-clone study run of c8f166e: tactical diameter 31.78 m at 5 ms and
+  # 31.83 m at 2.5 ms (+0.17 %); V1 41.13 +- 0.25 N and 41.44 +- 0.33 N (+0.7 %).
   V1-half-step:
     <<: *V1
     reference_case: ""

@@ -108,6 +108,8 @@ def test_report_number_formatting():
     assert r.fmt(float("nan"), "m") == "—"
     assert r.fmt(1.2627e6, "N") == "1.263 MN"
     assert r.fmt(37.2389, "m", 2) == "37.24"
+    assert r.fmt(-1e-9, "N", 2) == "0.00" and r.fmt(-0.004, "N", 2) == "0.00"
+    assert r.fmt(-0.006, "N", 2) == "-0.01"
     assert r.fmt_uncertain(42.50636, 0.52752, "N", 2) == "42.51 ± 0.53"
     assert r.fmt_uncertain(19.8356, 0.0101, "N", 2) == "19.836 ± 0.010"
     assert r.fmt_pct(-0.123) == "-0.1 %"

@@ -5,7 +5,7 @@ source:
     An investigation of ice resistance and turning ability for polar ships in brash ice
     areas using CFD-DEM integrated approach
   method: STAR-CCM+ RANS/VOF CFD coupled one-way to DEM (rigid, unbreakable floes); HSVA ice-tank data
-  transcribed_from: /work/shared/STUDY.md ("Published results to calibrate against")
+  transcribed_from: the project brief's STUDY.md, "Published results to calibrate against"
 scale_factor: 29.508
 
 # Each comparison: the study's case (matched to our case by `reference_case`), the metric of

@@ -148,6 +148,6 @@ def restitution_check(law: str, restitution: float) -> float:
     return _restitution(law, damping_factor(law, restitution))
 
 
-__all__ = ["GRAVITY_M_S2", "heave_omega", "damping_factor", "effective_modulus", "tangential_ratio", "time_step",
-           "normal_stiffnesses", "max_stiffness",
+__all__ = ["GRAVITY_M_S2", "heave_omega", "damping_factor", "effective_modulus",
+           "tangential_ratio", "time_step", "normal_stiffnesses", "max_stiffness",
            "hertz_reference_stiffness", "restitution_check"]

@@ -90,7 +90,9 @@ def fmt(value, unit: str = "", decimals: int | None = None) -> str:
         return f"{v / 1e6:,.3f} MN" if abs(v) >= 1e6 else f"{v / 1e3:,.1f} kN"
     if decimals is None:
         decimals = 0 if v == 0 else int(min(max(3 - math.floor(math.log10(abs(v))), 0), 6))
-    return f"{v:,.{decimals}f}"
+    text = f"{v:,.{decimals}f}"
+    # a small negative value rounds to "-0.00": the sign says nothing there
+    return text[1:] if text.startswith("-") and not text.strip("-0.,") else text
 
 
 def fmt_uncertain(value, error, unit: str, decimals: int) -> str:
