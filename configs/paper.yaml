@@ -63,8 +63,10 @@ base:
   # to rest; in the R 35 deg turn the floes stepped grew from 1 200 at 30 s to 3 700 at
   # the end, 2 600 of them more than 4 m from the hull. Frozen, the R 35 deg turn ran in
   # 120 s instead of 456 s (CPU) and gave tactical diameter 31.78 m, steady speed 0.522
-  # m/s and ice resistance 34.9 +- 3.6 N, within the spread of unfrozen runs (CPU 31.11 m,
-  # 0.486 m/s, 37.2 +- 3.3 N; H100 32.17 m, 0.528 m/s, 33.7 +- 2.9 N).
+  # m/s and ice resistance 34.9 +- 3.6 N; the same code unfrozen on the same CPU gave
+  # 31.84 m, 0.523 m/s and 34.9 +- 3.2 N in 520 s (-0.2 % frozen; other unfrozen runs:
+  # 31.11 m before the sleep-check change, 32.17 m on an H100; three ice fields frozen
+  # spread by 2 %, 31.12 to 32.34 m).
   dem: {time_step_safety: 0.2, freeze_beyond_hull_m: 4.0}
   manoeuvre:
     mode: turn
