@@ -62,19 +62,29 @@ def test_run_file_round_trips_with_units_on_every_variable(far_floes_run, tmp_pa
     assert run.floe_x.sizes["floe"] == 250
 
 
+TOW_SPEED_M_S = 1.0   # the freeze tests' tow: quick V1's channel, twice V1's speed
+
+
+def _quick_tow(tmp_path, duration_s, snapshot_s, dem, channel_length_m=None):
+    """The quick config's V1 towed at TOW_SPEED_M_S with `dem` settings: (case, run)."""
+    case = copy.deepcopy(load_study("configs/quick.yaml").cases["V1"])
+    if channel_length_m is not None:
+        case["ice"]["region"]["length_m"] = channel_length_m
+    case["manoeuvre"].update(tow_speed_m_s=TOW_SPEED_M_S, duration_s=duration_s)
+    case["dem"].update(dem)
+    case["output"]["snapshot_interval_s"] = snapshot_s
+    ice = inject_case(copy.deepcopy(case), tmp_path / "ice.nc")
+    return case, simulate_case(case, ice, None, device="cpu")
+
+
 def test_a_tow_freezes_the_floes_its_stern_has_left_behind(tmp_path):
     """dem.freeze_behind_stern_m through the coupled loop: at every snapshot no more floes
     are frozen than lie behind the line (frozen floes stay put and the line only moves on),
     some are by the end, and the floes well behind it at a snapshot have not moved at the
     next one (bit for bit)."""
-    case = copy.deepcopy(load_study("configs/quick.yaml").cases["V1"])
-    case["ice"]["region"]["length_m"] = 0.8
-    freeze_m, speed = 0.3, 1.0
-    case["manoeuvre"].update(tow_speed_m_s=speed, duration_s=11.0)
-    case["dem"]["freeze_behind_stern_m"] = freeze_m
-    case["output"]["snapshot_interval_s"] = 1.0
-    ice = inject_case(copy.deepcopy(case), tmp_path / "ice.nc")
-    run = simulate_case(case, ice, None, device="cpu")
+    freeze_m = 0.3
+    _, run = _quick_tow(tmp_path, 11.0, 1.0, {"freeze_behind_stern_m": freeze_m},
+                        channel_length_m=0.8)
     # the stern's x: midship x0 less half the length (heading 0 in a tow)
     line = run.x0.values - 0.5 * run.attrs["lpp_m"] - freeze_m
     stern = np.interp(run.snapshot_time.values, run.time.values, line)
@@ -94,18 +104,13 @@ def test_floes_far_from_the_hull_are_held_until_it_comes_back(tmp_path):
     than the hull moves between two freeze updates) have not moved since the snapshot
     before (bit for bit); every floe in the hull's path has moved by the end (released as
     the bow came near, then pushed aside)."""
-    case = copy.deepcopy(load_study("configs/quick.yaml").cases["V1"])
-    beyond_m, speed = 0.3, 1.0
-    case["manoeuvre"].update(tow_speed_m_s=speed, duration_s=2.5)
-    case["dem"]["freeze_beyond_hull_m"] = beyond_m
-    case["output"]["snapshot_interval_s"] = 0.25
-    ice = inject_case(copy.deepcopy(case), tmp_path / "ice.nc")
-    run = simulate_case(case, ice, None, device="cpu")
+    beyond_m = 0.3
+    case, run = _quick_tow(tmp_path, 2.5, 0.25, {"freeze_beyond_hull_m": beyond_m})
     bow = np.interp(run.snapshot_time.values, run.time.values,
                     run.x0.values + 0.5 * run.attrs["lpp_m"])
     x, y = run.floe_x.values, run.floe_y.values
     ahead = x - bow[:, None]                     # heading 0: the gap ahead of the bow
-    slack = speed * case["flow"]["update_interval_s"] + 0.01
+    slack = TOW_SPEED_M_S * case["flow"]["update_interval_s"] + 0.01
     held = ahead[1:] > beyond_m + slack
     assert held[0].sum() > 100 and run.floes_frozen.values[1] > 100
     assert np.array_equal(x[1:][held], x[:-1][held]) and np.array_equal(y[1:][held], y[:-1][held])

@@ -6,6 +6,19 @@ from __future__ import annotations
 import warp as wp
 
 
+@wp.func
+def set_frozen(i: int, far: int, frozen: wp.array(dtype=wp.int32), awake: wp.array(dtype=wp.int32),
+               v: wp.array(dtype=wp.vec3d), w: wp.array(dtype=wp.vec3d)):
+    """Floe i frozen or not: one newly frozen stops and sleeps; one let go stays asleep at
+    rest until a sleep check finds it stirred."""
+    zero = wp.float64(0.0)
+    if far == 1 and frozen[i] == 0:
+        awake[i] = 0
+        v[i] = wp.vec3d(zero, zero, zero)
+        w[i] = wp.vec3d(zero, zero, zero)
+    frozen[i] = far
+
+
 @wp.kernel
 def freeze_far_field(
     x: wp.array(dtype=wp.vec3d), centre: wp.vec2d, heading: wp.float64,
@@ -16,8 +29,7 @@ def freeze_far_field(
 ):
     """Frozen = behind the stern by more than `behind` along the course, or farther than
     `beyond` from the hull's waterline rectangle (2 half_length by 2 half_beam about
-    `centre`). A floe newly frozen stops and sleeps; one no longer frozen stays asleep at
-    rest until a sleep check finds it stirred."""
+    `centre`); see set_frozen."""
     i = wp.tid()
     zero = wp.float64(0.0)
     c = wp.cos(heading)
@@ -34,8 +46,13 @@ def freeze_far_field(
         gb = wp.max(wp.abs(across) - half_beam, zero)
         if ga * ga + gb * gb > beyond * beyond:
             far = 1
-    if far == 1 and frozen[i] == 0:
-        awake[i] = 0
-        v[i] = wp.vec3d(zero, zero, zero)
-        w[i] = wp.vec3d(zero, zero, zero)
-    frozen[i] = far
+    set_frozen(i, far, frozen, awake, v, w)
+
+
+@wp.kernel
+def apply_frozen(target: wp.array(dtype=wp.int32), frozen: wp.array(dtype=wp.int32),
+                 awake: wp.array(dtype=wp.int32), v: wp.array(dtype=wp.vec3d),
+                 w: wp.array(dtype=wp.vec3d)):
+    """Frozen = `target` (FloeDEM.freeze and release, from a host mask)."""
+    i = wp.tid()
+    set_frozen(i, target[i], frozen, awake, v, w)

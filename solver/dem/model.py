@@ -9,7 +9,7 @@ import numpy as np
 import warp as wp
 
 from . import calibration
-from .far_field import freeze_far_field
+from .far_field import apply_frozen, freeze_far_field
 from .geometry import MAX_SIDES
 from .kernels import (advance_mesh, classify, MAX_NEIGHBOURS, SAMPLES, ContactLaw, Water, floe_energy, floe_forces,
                       integrate, sleep)
@@ -377,24 +377,19 @@ class FloeDEM:
         them as fixed obstacles (a cut-off of the simulated domain: see
         dem.freeze_behind_stern_m and dem.freeze_beyond_hull_m), until `release`d. Returns
         how many floes are frozen in all."""
-        frozen = self.frozen.numpy().astype(bool)
-        new = np.asarray(mask, bool) & ~frozen
-        if new.any():
-            self.frozen.assign((frozen | new).astype(np.int32))
-            for arr, value in ((self.awake, 0), (self.v, 0.0), (self.w, 0.0)):
-                host = arr.numpy()
-                host[new] = value
-                arr.assign(host)
-        return self.n_frozen()
+        return self._set_frozen(self.frozen.numpy().astype(bool) | np.asarray(mask, bool))
 
     def release(self, mask: np.ndarray) -> int:
         """Let the frozen floes of `mask` go: they stay asleep, at rest, until the next sleep
         check finds them stirred (the way a floe at rest is woken). Returns how many floes
         are still frozen."""
-        frozen = self.frozen.numpy().astype(bool)
-        back = np.asarray(mask, bool) & frozen
-        if back.any():
-            self.frozen.assign((frozen & ~back).astype(np.int32))
+        return self._set_frozen(self.frozen.numpy().astype(bool) & ~np.asarray(mask, bool))
+
+    def _set_frozen(self, target: np.ndarray) -> int:
+        if self.n:
+            wp.launch(apply_frozen, dim=self.n, device=self.device, inputs=[
+                wp.array(target.astype(np.int32), dtype=wp.int32, device=self.device),
+                self.frozen, self.awake, self.v, self.w])
         return self.n_frozen()
 
     def freeze_far_field(self, centre_xy, heading_rad: float, half_length_m: float,
