@@ -15,7 +15,8 @@ import time
 from pathlib import Path
 
 import solver  # noqa: F401  (first: one BLAS thread, see solver/__init__.py)
-import numpy as np
+
+# isort: split
 
 from solver.config import load_study
 from solver.ice import inject_case

@@ -14,6 +14,8 @@ import time
 from pathlib import Path
 
 import solver  # noqa: F401  (first: one BLAS thread, see solver/__init__.py)
+
+# isort: split
 import numpy as np
 import warp as wp
 

@@ -13,6 +13,8 @@ import time
 from pathlib import Path
 
 import solver  # noqa: F401  (first: one BLAS thread, see solver/__init__.py)
+
+# isort: split
 import numpy as np
 
 from solver.config import complete_case, load_study

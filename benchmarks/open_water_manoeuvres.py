@@ -15,6 +15,8 @@ import math
 import time
 
 import solver  # noqa: F401  (first: one BLAS thread, see solver/__init__.py)
+
+# isort: split
 import numpy as np
 
 from solver.config import load_study
@@ -80,7 +82,9 @@ def kvlcc2() -> None:
         s = s + dt * np.array([s[3] * math.cos(s[2]) - s[4] * math.sin(s[2]),
                                s[3] * math.sin(s[2]) + s[4] * math.cos(s[2]), s[5], du, dv, dr])
         t += dt
-        psi_hist.append(s[2]); rud_hist.append(math.radians(delta)); t_hist.append(t)
+        psi_hist.append(s[2])
+        rud_hist.append(math.radians(delta))
+        t_hist.append(t)
     over = zigzag_overshoots_deg(np.array(t_hist), np.array(psi_hist), np.array(rud_hist), 10.0)
     print("KVLCC2 L7 10/10 zig-zag overshoots: " + ", ".join(f"{o:.2f}" for o in over[:2]) + " deg")
 

@@ -40,7 +40,7 @@ def versions() -> dict[str, str]:
 def provenance_attrs(device: str, wall_time_s: float) -> dict[str, str | float]:
     """NetCDF attributes, all prefixed `provenance_` (they differ between identical runs)."""
     return {
-        "provenance_created_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+        "provenance_created_utc": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
         "provenance_git_revision": git_revision(),
         "provenance_versions": json.dumps(versions(), sort_keys=True),
         "provenance_host": platform.node(),

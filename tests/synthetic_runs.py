@@ -34,7 +34,8 @@ def hull_outline(lpp=LPP, beam=BEAM, n=60):
     s = np.linspace(-1.0, 1.0, n)
     x = 0.5 * lpp * s
     half = 0.5 * beam * np.where(s > 0.3, np.sqrt(np.clip(1 - ((s - 0.3) / 0.7) ** 2, 0, 1)),
-                                 np.where(s < -0.6, np.sqrt(np.clip(1 - ((s + 0.6) / 0.4) ** 2, 0.15, 1)), 1.0))
+                                 np.where(s < -0.6,
+                                          np.sqrt(np.clip(1 - ((s + 0.6) / 0.4) ** 2, 0.15, 1)), 1.0))
     xs = np.concatenate([x, x[::-1], x[:1]])
     ys = np.concatenate([half, -half[::-1], half[:1]])
     return xs, ys
@@ -72,10 +73,12 @@ def _run_dataset(t, x0, y0, heading_deg, speed, yaw_rate_deg_s, rudder_deg, load
         "speed": _v("time", speed, "m/s", "resultant speed"),
         "drift_angle": _v("time", zero, "deg", "drift angle atan2(-v, u)"),
         "rudder_angle": _v("time", rudder_deg, "deg", "rudder angle, positive to starboard"),
-        "ice_resistance": _v("time", loads["ice_resistance"], "N", "ice resistance (minus ice force along body x)"),
+        "ice_resistance": _v("time", loads["ice_resistance"], "N",
+                             "ice resistance (minus ice force along body x)"),
         "ice_force_y": _v("time", loads.get("ice_force_y", zero), "N", "ice force along body y (to port)"),
         "ice_force_z": _v("time", zero, "N", "ice force along body z (up)"),
-        "ice_yaw_moment": _v("time", loads.get("ice_yaw_moment", zero), "N m", "ice yaw moment about midship, CCW positive"),
+        "ice_yaw_moment": _v("time", loads.get("ice_yaw_moment", zero), "N m",
+                             "ice yaw moment about midship, CCW positive"),
         "ice_force_zone": _v(("time", "zone", "axis"), zone, "N", "ice force by hull zone, body axes"),
         "rudder_force_x": _v("time", loads.get("rudder_force_x", zero), "N", "rudder force, body x"),
         "rudder_force_y": _v("time", loads.get("rudder_force_y", zero), "N", "rudder force, body y"),
@@ -279,7 +282,8 @@ def write_study(root, study_config: dict, dt: float = 0.1):
                               speed_m_s=0.841 * (1 - 0.6 * conc) / spread, execute_s=man["rudder_start_s"],
                               dt=dt, rudder_deg=angle, ice=ice, ice_mean_N=200 * conc,
                               ice_amp_N=30 * conc, noise_N=40 * conc, heave_amp_m=0.002 + 0.02 * conc,
-                              thrust_N=65.0 + 10 * conc, seed=k, reference_case=case.get("reference_case", ""),
+                              thrust_N=65.0 + 10 * conc, seed=k,
+                              reference_case=case.get("reference_case", ""),
                               floes=floes, wall_time_s=5.0 + k)
         write_netcdf(run, d / "run.nc")
         files[cid] = {"run": d / "run.nc", "ice": d / "ice.nc" if ice is not None else None,

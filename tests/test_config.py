@@ -4,8 +4,8 @@ import copy
 
 import pytest
 import yaml
-
 from conftest import ROOT
+
 from solver.config import load_study, merge, study_from_config
 from solver.errors import CaseError
 

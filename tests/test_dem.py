@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 import warp as wp
-
 from conftest import box_mesh, prism_mesh
+
 from solver.dem.model import ContactSettings, DivergenceError, FloeDEM, WaterSettings
 
 wp.config.quiet = True
@@ -373,6 +373,7 @@ def test_compaction_by_a_moving_wall_closes_the_energy_books():
 def test_dem_builds_from_a_case_and_its_ice_file(tmp_path):
     import xarray as xr
     from conftest import make_case
+
     from solver.dem import dem_from_case
     from solver.ice import inject_case
 

@@ -8,15 +8,22 @@ import copy
 import math
 
 import pytest
+from conftest import ROOT
 
 from solver.cli import main
 from solver.config import load_study
 from solver.errors import CaseError
 from solver.ship.build import _parametric_hull
-from solver.ship.fsicr import (KE, RULE_INPUTS, channel_resistance_n, channel_resistance_terms,
-                               hull_parameters, ice_class_name, model_scale_resistance_n,
-                               required_power_kw)
-from conftest import ROOT
+from solver.ship.fsicr import (
+    KE,
+    RULE_INPUTS,
+    channel_resistance_n,
+    channel_resistance_terms,
+    hull_parameters,
+    ice_class_name,
+    model_scale_resistance_n,
+    required_power_kw,
+)
 
 # Annex I, Table I-1 (TRAFICOM/68863/03.04.01.00/2021): every ship has L 150 m, T 9 m,
 # L_BOW 45 m, L_PAR 70 m, A_wf 500 m^2, phi2 30 deg, D_p 5 m and one propeller.

@@ -4,10 +4,10 @@ import struct
 
 import numpy as np
 import pytest
+from conftest import box_mesh, prism_mesh
 
 from solver.ship.hydrostatics import hydrostatics
 from solver.ship.mesh_io import read_mesh
-from conftest import box_mesh, prism_mesh
 
 L, B, D, T = 7.0, 1.2, 0.8, 0.45
 

@@ -11,9 +11,16 @@ import numpy as np
 import pytest
 import shapely
 import xarray as xr
+from conftest import (
+    CHANNEL,
+    FIELD,
+    floe_polygons,
+    make_case,
+    outline_concentration,
+    overlapping_pairs,
+    region_polygon,
+)
 
-from conftest import (CHANNEL, FIELD, floe_polygons, make_case, outline_concentration,
-                      overlapping_pairs, region_polygon)
 from solver.ice import field_seed, inject_case
 
 TOL = 0.005  # concentration tolerance: 0.5 percentage points

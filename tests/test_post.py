@@ -9,16 +9,22 @@ import math
 import numpy as np
 import pandas as pd
 import pytest
+import synthetic_runs as syn
 import xarray as xr
+from conftest import ROOT
 
 from solver.config import load_study
-from solver.post import (batch_means_sem, case_metrics, collect, ensemble_statistics,
-                         integrated_autocorrelation_time, matching_open_water, t_quantile,
-                         write_metrics)
+from solver.post import (
+    batch_means_sem,
+    case_metrics,
+    collect,
+    ensemble_statistics,
+    integrated_autocorrelation_time,
+    matching_open_water,
+    t_quantile,
+    write_metrics,
+)
 from solver.post.metrics import METRICS
-
-from conftest import ROOT
-import synthetic_runs as syn
 
 D, U, LAM = 37.239, 0.841, 29.508
 
@@ -75,7 +81,8 @@ def test_froude_scaling(circle_metrics):
     assert m["tactical_diameter_full_scale_m"] == pytest.approx(m["tactical_diameter_m"] * LAM, rel=1e-12)
     assert m["advance_full_scale_m"] == pytest.approx(m["advance_m"] * LAM, rel=1e-12)
     assert m["steady_speed_full_scale_m_s"] == pytest.approx(U * math.sqrt(LAM), rel=1e-12)
-    assert m["ice_resistance_mean_full_scale_N"] == pytest.approx(m["ice_resistance_mean_N"] * LAM**3, rel=1e-12)
+    assert m["ice_resistance_mean_full_scale_N"] == pytest.approx(m["ice_resistance_mean_N"] * LAM**3,
+                                                                 rel=1e-12)
 
 
 def test_full_scale_force_matches_the_studys_fsicr_figure():

@@ -3,7 +3,6 @@ allowed, and no file left behind."""
 
 import pytest
 import yaml
-
 from conftest import CHANNEL, FIELD, run_solver
 
 BASE_ICE = {"shape": "square", "side_m": 0.4, "thickness_m": 0.05, "concentration": 0.1,
@@ -84,7 +83,8 @@ def test_region_errors(tmp_path):
     reject(tmp_path, {"region": {"kind": "channel", "width_m": 1.0, "start_x_m": 0.0}},
            "ice.region", "missing required key 'length_m'")
     reject(tmp_path, {"region": {**FIELD, "x_max_m": -7.0}}, "ice.region.x_max_m", "greater than x_min_m")
-    reject(tmp_path, {"region": {**FIELD, "width_m": 2.0}}, "ice.region.width_m", "not a key of a field region")
+    reject(tmp_path, {"region": {**FIELD, "width_m": 2.0}}, "ice.region.width_m",
+           "not a key of a field region")
     reject(tmp_path, {"region": {"kind": "lake"}}, "ice.region.kind", "allowed values: channel, field")
     reject(tmp_path, {"region": {"kind": "field", "x_min_m": 0, "x_max_m": 1, "y_min_m": 0,
                                  "y_max_m": 1}}, "ice.region", "too small", "allowed range 16 m2 and up")

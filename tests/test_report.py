@@ -14,9 +14,8 @@ from html.parser import HTMLParser
 
 import numpy as np
 import pytest
-import yaml
-
 import synthetic_runs as syn
+import yaml
 from conftest import ROOT
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"

@@ -16,9 +16,9 @@ from pathlib import Path
 import pytest
 import xarray as xr
 import yaml
-
 from conftest import ROOT
 from slurm_cluster import ClusterUnavailable, SlurmCluster, in_ci, running_daemons
+
 from solver.config import load_study
 
 QUICK = ROOT / "configs" / "quick.yaml"

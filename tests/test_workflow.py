@@ -1,9 +1,9 @@
 """The workflow through the `snakemake` command line on the quick study."""
 
-import yaml
 import xarray as xr
-
+import yaml
 from conftest import ROOT, run_snakemake
+
 from solver.config import load_study
 
 QUICK = ROOT / "configs" / "quick.yaml"

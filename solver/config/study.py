@@ -2,7 +2,8 @@
 
 Every case is the base with overrides merged over it: mappings merge key by key, except a
 mapping that states its `kind` (a region), which replaces the base's whole, since a channel
-and a field share no keys; any other value, including null, replaces. Overrides are checked at their own key path
+and a field share no keys; any other value, including null, replaces.
+Overrides are checked at their own key path
 first, so an error names where it is written; the merged case is then validated whole,
 filled with the schema's defaults, and checked for what a schema cannot say (a channel
 needs a width, a floe must fit its region, ...).

@@ -8,8 +8,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from .model import (ContactSettings, DivergenceError, FloeDEM, WaterSettings, default_device,
-                    sharp_edge_points)
+from .model import ContactSettings, DivergenceError, FloeDEM, WaterSettings, default_device, sharp_edge_points
 
 __all__ = ["ContactSettings", "DivergenceError", "FloeDEM", "WaterSettings", "default_device",
            "dem_from_case", "sharp_edge_points"]

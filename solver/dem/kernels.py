@@ -11,8 +11,7 @@ import os
 
 import warp as wp
 
-from .geometry import (MAX_OUTLINE, PI, face_points, local_outline_point, planar_contact,
-                       yaw_of)
+from .geometry import MAX_OUTLINE, PI, face_points, local_outline_point, planar_contact, yaw_of
 
 # Deterministic atomics (the body reactions) unless BRASH_TURN_DETERMINISTIC=0, which
 # exists to measure what the guarantee costs.
@@ -904,7 +903,8 @@ def sleep(
 
     A floe is stirred when the water moves at it, a moving body (the mesh, or a wall with a
     velocity) is within `margin` of touching it, or a moving neighbour (a point faster than
-    rest_speed, or in contact) is within `margin` of touching it. It sleeps when it is not stirred, at rest (speed of any point
+    rest_speed, or in contact) is within `margin` of touching it. It sleeps when it is not stirred,
+    at rest (speed of any point
     below rest_speed), touches nothing, and its net force and moment are below
     rest_force m g (the floating equilibrium); otherwise it is awake. The margin covers
     how far anything can move between two checks, so no contact is missed; the only change

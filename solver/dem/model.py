@@ -11,8 +11,18 @@ import warp as wp
 from . import calibration
 from .far_field import apply_frozen, freeze_far_field
 from .geometry import MAX_SIDES
-from .kernels import (advance_mesh, classify, MAX_NEIGHBOURS, SAMPLES, ContactLaw, Water, floe_energy, floe_forces,
-                      integrate, sleep)
+from .kernels import (
+    MAX_NEIGHBOURS,
+    SAMPLES,
+    ContactLaw,
+    Water,
+    advance_mesh,
+    classify,
+    floe_energy,
+    floe_forces,
+    integrate,
+    sleep,
+)
 
 # Culling thresholds: a floe is at rest below this speed (m/s) and in equilibrium when its
 # net force is below this fraction of its weight.
@@ -43,7 +53,7 @@ class ContactSettings:
     friction_ice_body: float = 0.1
 
     @classmethod
-    def from_case(cls, contact: dict) -> "ContactSettings":
+    def from_case(cls, contact: dict) -> ContactSettings:
         return cls(model=contact["model"], stiffness_from=contact["stiffness_from"],
                    normal_stiffness_n_m=contact["normal_stiffness_N_m"],
                    youngs_modulus_pa=contact["youngs_modulus_MPa"] * 1e6,
@@ -60,7 +70,7 @@ class WaterSettings:
     heave_drag: float = 1.0
 
     @classmethod
-    def from_case(cls, water: dict) -> "WaterSettings":
+    def from_case(cls, water: dict) -> WaterSettings:
         return cls(density_kg_m3=water["density_kg_m3"], form_drag=water["form_drag"],
                    skin_drag=water["skin_drag"], heave_drag=water["heave_drag"])
 

@@ -9,8 +9,6 @@ as a dipole, r^-3 (below 0.1 % of the speed beyond 1.5 Lpp).
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import warp as wp
 
@@ -79,7 +77,8 @@ def floe_flow(x: wp.array(dtype=wp.vec3d), points: wp.array(dtype=wp.vec3d),
             if xb > -wp.float64(4.0) * radius:
                 rr2 = (p[1] - prop_at[1]) * (p[1] - prop_at[1]) + (p[2] - prop_at[2]) * (p[2] - prop_at[2])
                 b = r_inf + spreading * wp.max(xb, zero)
-                axial = wp.float64(0.5) * dv * (wp.float64(1.0) + xb / wp.sqrt(xb * xb + radius * radius)) * (r_inf / b)
+                axial = (wp.float64(0.5) * dv * (wp.float64(1.0) + xb / wp.sqrt(xb * xb + radius * radius))
+                         * (r_inf / b))
                 vel = vel - wp.vec3d(axial * wp.exp(-rr2 / (wp.float64(2.0) * b * b)), zero, zero)
     # back to the earth frame
     water_velocity[i] = wp.vec3d(c * vel[0] - s * vel[1], s * vel[0] + c * vel[1], vel[2])

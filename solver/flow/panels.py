@@ -9,7 +9,8 @@ image above the waterline. Each panel acts as a point source of strength sigma_j
 centroid; its own normal velocity is the flat panel's sigma_i / 2. Collocation at the
 centroids gives the linear system
 
-    sigma_i / 2 + sum_{j != i} sigma_j A_j K(x_i, x_j) . n_i + sum_j sigma_j A_j K(x_i, x_j') . n_i = V_body(x_i) . n_i,
+    sigma_i / 2 + sum_{j != i} sigma_j A_j K(x_i, x_j) . n_i + sum_j sigma_j A_j K(x_i, x_j') . n_i
+        = V_body(x_i) . n_i,
     K(x, y) = (x - y) / (4 pi |x - y|^3),
 
 solved once per hull for the three unit motions of the body frame (surge u, sway v, yaw r:

@@ -23,7 +23,8 @@ def ice_dataset(field: IceField, case: dict, provenance: dict) -> xr.Dataset:
 
     The file records what made it: the case id, the realization and the ice section (JSON
     in attribute `ice_config`), not the rest of the case: cases that differ only in the ship,
-    contact or manoeuvre get the same field and the same `ice_config`. `provenance` holds the `provenance_*` attributes.
+    contact or manoeuvre get the same field and the same `ice_config`.
+    `provenance` holds the `provenance_*` attributes.
     """
     n, shape = field.n_floes, field.shape
     outline = shape.outline(field.x_m, field.y_m, field.theta_rad).reshape(n, -1, 2)
@@ -91,7 +92,9 @@ def _circular_std_deg(theta: np.ndarray, period: float) -> float:
         return 0.0
     z = np.exp(1j * theta * (2.0 * math.pi / period)).mean()
     r = min(abs(z), 1.0)
-    return float(math.degrees(math.sqrt(-2.0 * math.log(r)) * period / (2.0 * math.pi))) if r > 0 else float("inf")
+    if r <= 0:
+        return float("inf")
+    return float(math.degrees(math.sqrt(-2.0 * math.log(r)) * period / (2.0 * math.pi)))
 
 
 def open_water_dataset(case: dict, provenance: dict) -> xr.Dataset:

@@ -197,7 +197,9 @@ def lattice_sites(floes: FloeSet, lattice: Lattice, scale: float, theta0: float,
     for dx, dy, dt in lattice.basis:
         d = scale * np.array([c * dx - s * dy, s * dx + c * dy])
         p = base + d + np.array([reg.x_min + offset[0], reg.y_min + offset[1]])
-        xs.append(p[:, 0]); ys.append(p[:, 1]); ts.append(np.full(len(p), theta0 + dt))
+        xs.append(p[:, 0])
+        ys.append(p[:, 1])
+        ts.append(np.full(len(p), theta0 + dt))
     x, y, t = np.concatenate(xs), np.concatenate(ys), np.concatenate(ts)
     keep = _inside_and_clear(floes, x, y, t)
     order = np.lexsort((x[keep], y[keep]))

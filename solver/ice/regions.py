@@ -47,7 +47,7 @@ class Rect:
         return np.array([[self.x_min, self.y_min], [self.x_max, self.y_min],
                          [self.x_max, self.y_max], [self.x_min, self.y_max]])
 
-    def intersection(self, other: "Rect") -> "Rect | None":
+    def intersection(self, other: Rect) -> Rect | None:
         r = Rect(max(self.x_min, other.x_min), min(self.x_max, other.x_max),
                  max(self.y_min, other.y_min), min(self.y_max, other.y_max))
         return r if r.x_max > r.x_min and r.y_max > r.y_min else None

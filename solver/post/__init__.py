@@ -5,8 +5,14 @@ Snakemake inside, so it runs from a notebook as well as from the workflow's scri
 """
 
 from .collect import collect, ensemble_statistics, t_quantile
-from .metrics import (BatchMeans, batch_means_sem, case_metrics, integrated_autocorrelation_time,
-                      matching_open_water, write_metrics)
+from .metrics import (
+                      BatchMeans,
+                      batch_means_sem,
+                      case_metrics,
+                      integrated_autocorrelation_time,
+                      matching_open_water,
+                      write_metrics,
+)
 
 __all__ = ["BatchMeans", "batch_means_sem", "case_metrics", "collect", "ensemble_statistics",
            "integrated_autocorrelation_time", "matching_open_water", "t_quantile",

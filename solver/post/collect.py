@@ -154,23 +154,26 @@ def collect(metrics_paths: dict[str, str | Path], cases: dict[str, dict], swept:
         data[name] = xr.Variable(("case", "realization"), arrays[name], attrs)
     coords = {
         "case": ("case", np.array(labels, dtype=object), {"long_name": "case id (lowest realization's)"}),
-        "realization": ("realization", np.array(reals, np.int32), {"units": "1", "long_name": "ice-field realization index"}),
+        "realization": ("realization", np.array(reals, np.int32),
+                        {"units": "1", "long_name": "ice-field realization index"}),
         "case_id": (("case", "realization"), member_ids, {"long_name": "id of each realization's case"}),
-        "reference_case": ("case", np.array([first[l].get("reference_case", "") or "" for l in labels], dtype=object),
+        "reference_case": ("case", np.array([first[lab].get("reference_case", "") or "" for lab in labels],
+                                            dtype=object),
                            {"long_name": "the published study's case this reproduces"}),
-        "mode": ("case", np.array([(first[l].get("manoeuvre") or {}).get("mode", "turn") for l in labels], dtype=object),
+        "mode": ("case", np.array([(first[lab].get("manoeuvre") or {}).get("mode", "turn") for lab in labels],
+                                  dtype=object),
                  {"long_name": "manoeuvre mode (tow or turn)"}),
-        "open_water": ("case", np.array([int(first[l].get("ice") is None) for l in labels], np.int8),
+        "open_water": ("case", np.array([int(first[lab].get("ice") is None) for lab in labels], np.int8),
                        {"units": "1", "long_name": "1 for open water (ice null)"}),
     }
     for dotted in swept:
-        col = _param_column([_lookup(first[l], dotted) for l in labels])
+        col = _param_column([_lookup(first[lab], dotted) for lab in labels])
         name = dotted.replace(".", "__")
         unit = _unit_of(dotted)
         coords[name] = ("case", col, {"long_name": f"swept parameter {dotted}",
                                       **({"units": unit} if unit else {})})
     ds = xr.Dataset(data, coords=coords)
-    ds["n_realizations"] = xr.Variable("case", np.array([len(groups[l]) for l in labels], np.int32),
+    ds["n_realizations"] = xr.Variable("case", np.array([len(groups[lab]) for lab in labels], np.int32),
                                        {"units": "1", "long_name": "realizations of the case"})
     if nr > 1:
         for name in METRICS:

@@ -70,7 +70,8 @@ METRICS: dict[str, tuple[str, str]] = {
     "ice_resistance_peak_N": ("N", "peak ice resistance over the averaging window"),
     "ice_resistance_sem_N": ("N", "standard error of the mean ice resistance (batch means)"),
     "ice_lateral_force_mean_N": ("N", "mean lateral ice force (body y, to port) over the window"),
-    "ice_yaw_moment_amplitude_N_m": ("N m", "ice yaw moment amplitude, half its peak-to-peak range over the window"),
+    "ice_yaw_moment_amplitude_N_m": ("N m", "ice yaw moment amplitude, half its peak-to-peak range over the "
+                                     "window"),
     "heave_amplitude_m": ("m", "heave amplitude, half its peak-to-peak range over the window"),
     "rudder_force_x_mean_N": ("N", "mean rudder force along body x over the window"),
     "rudder_force_y_mean_N": ("N", "mean rudder force along body y (to port) over the window"),
@@ -225,8 +226,9 @@ def case_metrics(run: xr.Dataset, openwater: xr.Dataset | None = None,
         if name in FLAGS:
             continue
         data[name] = xr.Variable((), np.float64(values[name]), {"units": units, "long_name": long_name})
-    for name, metric, limit in (("imo_tactical_diameter_ok", "tactical_diameter_over_lpp", IMO_TACTICAL_OVER_LPP),
-                                ("imo_advance_ok", "advance_over_lpp", IMO_ADVANCE_OVER_LPP)):
+    imo_criteria = (("imo_tactical_diameter_ok", "tactical_diameter_over_lpp", IMO_TACTICAL_OVER_LPP),
+                    ("imo_advance_ok", "advance_over_lpp", IMO_ADVANCE_OVER_LPP))
+    for name, metric, limit in imo_criteria:
         units, long_name = METRICS[name]
         data[name] = xr.Variable((), np.int8(_flag(values[metric], limit)), {
             "units": units, "long_name": long_name, "flag_values": np.array([-1, 0, 1], np.int8),

@@ -170,7 +170,7 @@ def hull_parameters(ship_cfg: dict, water_density_kg_m3: float = 997.0) -> dict:
         raise CaseError("ship.hull_mesh", "the FSICR hull parameters are measured on the "
                                           "parametric hull only; give them to "
                                           "channel_resistance_n directly for a user's mesh")
-    from .build import _parametric_hull   # the solver's own (cached) hull of this config
+    from .build import _parametric_hull  # the solver's own (cached) hull of this config
 
     form, _ = _parametric_hull(ship_cfg["lpp_m"], ship_cfg["lwl_m"], ship_cfg["beam_m"],
                                ship_cfg["draught_m"], ship_cfg["mass_kg"] / water_density_kg_m3,

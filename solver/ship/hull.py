@@ -154,7 +154,7 @@ class HullForm:
         # The quads above are wound clockwise seen from outside; turn them all outward.
         return vertices, np.array(tris, dtype=np.int32)[:, ::-1].copy()
 
-    def solve_displacement(self) -> "HullForm":
+    def solve_displacement(self) -> HullForm:
         """Set the midbody length so the volume below T is the target displacement. The
         volume is linear in the midbody length (a prism of the midship section), so the
         secant method lands in a few steps; it stops at 1e-12 relative."""

@@ -10,7 +10,7 @@ squares over the working range of J.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 import numpy as np
@@ -18,7 +18,7 @@ import numpy as np
 DATA = Path(__file__).with_name("data")
 
 
-@lru_cache(maxsize=None)
+@cache
 def _table(name: str) -> np.ndarray:
     """(n, 5) rows C, s, t, u, v (comment lines and the header skipped)."""
     return np.loadtxt(DATA / f"wageningen_b_{name}.csv", delimiter=",", comments="#",

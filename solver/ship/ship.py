@@ -29,8 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .hull import HullForm
-from .hydrostatics import Hydrostatics, hydrostatics
+from .hydrostatics import Hydrostatics
 from .mmg import MMGShip, accelerations, loads
 
 GRAVITY = 9.80665
@@ -58,7 +57,7 @@ class ShipState:
         return np.array(dataclasses.astuple(self), float)
 
     @classmethod
-    def from_array(cls, a) -> "ShipState":
+    def from_array(cls, a) -> ShipState:
         return cls(*map(float, a))
 
 

@@ -26,10 +26,10 @@ import re
 from pathlib import Path
 
 import jinja2
-from markupsafe import Markup
 import numpy as np
 import xarray as xr
 import yaml
+from markupsafe import Markup
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parents[1]
@@ -122,7 +122,8 @@ def sweep_groups(study_config: dict, labels: list[str]) -> list[dict]:
     named = list((study_config.get("cases") or {}).keys())
     if named:
         sets.append({"name": "cases", "title": "Named cases",
-                     "description": "The study's single cases (validation: V1 channel tow, V2 open-water turn).",
+                     "description": "The study's single cases (validation: V1 channel tow, V2 open-water "
+                                    "turn).",
                      "parameters": [], "ids": named})
     for name, sweep in (study_config.get("sweeps") or {}).items():
         sets.append({"name": name, "title": f"Sweep: {name}",
@@ -276,7 +277,8 @@ def _validation(summary: Summary, reference: dict, study_config: dict | None = N
             model, case, value = "not run in this study", f"({comp['reference_case']})", math.nan
         else:
             value = summary.value(label, comp["metric"])
-            sem = summary.value(label, "ice_resistance_sem_N") if comp["metric"] == "ice_resistance_mean_N" else None
+            sem = (summary.value(label, "ice_resistance_sem_N") if comp["metric"] == "ice_resistance_mean_N"
+                   else None)
             model = f"{_cell(summary, label, comp['metric'], unit, sem)} {unit}"
             case = label if label == comp["reference_case"] else f"{label} ({comp['reference_case']})"
             if comp["reference_case"] == "V1" and comp["metric"] == "ice_resistance_mean_N":
@@ -475,7 +477,7 @@ def render_report(summary_nc, case_files: dict[str, dict], out_html, study_confi
         title=f"Turning through brash ice — study “{study_config.get('study', '')}”",
         study=study_config.get("study", ""),
         description=(study_config.get("description") or "").strip(),
-        generated_utc=_dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+        generated_utc=_dt.datetime.now(_dt.UTC).strftime("%Y-%m-%d %H:%M UTC"),
         n_cases=len(summary.labels), n_realizations=summary.ds.sizes.get("realization", 1),
         scale_factor=scale, css=(HERE / "style.css").read_text(), toc=toc,
         overview=_overview(summary, group_of), validation=_validation(summary, reference, study_config),
