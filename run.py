@@ -3,9 +3,11 @@
 
     python3 run.py study [snakemake args...]   run the reference study (configs/paper.yaml)
     python3 run.py test  [pytest args...]      run the test suite
+    python3 run.py lint  [ruff args...]        lint the tree (ruff check)
 
-Each creates `.venv` and installs the project into it (editable, with the test extras)
-when it is missing or when pyproject.toml changed since the last install.
+Each creates `.venv` and installs the project into it (editable, with the test extras) at
+the versions of `constraints.txt`, the lock file the project is tested with, when it is
+missing or when pyproject.toml or constraints.txt changed since the last install.
 """
 
 import hashlib
@@ -18,11 +20,12 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent
 VENV = ROOT / ".venv"
 BIN = VENV / ("Scripts" if os.name == "nt" else "bin")
-STAMP = VENV / ".installed-pyproject-sha256"
+STAMP = VENV / ".installed-sha256"
+LOCK = ROOT / "constraints.txt"
 
 
 def ensure_env() -> None:
-    want = hashlib.sha256((ROOT / "pyproject.toml").read_bytes()).hexdigest()
+    want = hashlib.sha256((ROOT / "pyproject.toml").read_bytes() + LOCK.read_bytes()).hexdigest()
     if STAMP.exists() and STAMP.read_text().strip() == want and (BIN / "python").exists():
         return
     if not (BIN / "python").exists():
@@ -31,17 +34,18 @@ def ensure_env() -> None:
     print("run.py: installing the project and its dependencies into .venv", flush=True)
     pip = [str(BIN / "python"), "-m", "pip", "install", "--quiet", "--disable-pip-version-check"]
     subprocess.run(pip + ["--upgrade", "pip"], check=True)
-    subprocess.run(pip + ["-e", f"{ROOT}[test]"], check=True)
+    subprocess.run(pip + ["-c", str(LOCK), "-e", f"{ROOT}[test]"], check=True)
     STAMP.write_text(want + "\n")
 
 
 def main() -> int:
-    verbs = {"study": ["snakemake"], "test": ["pytest"]}
+    verbs = {"study": ["snakemake"], "test": ["pytest"], "lint": ["ruff", "check"]}
     if len(sys.argv) < 2 or sys.argv[1] not in verbs:
         print(__doc__.strip(), file=sys.stderr)
         return 2
     ensure_env()
-    cmd = [str(BIN / verbs[sys.argv[1]][0])] + sys.argv[2:]
+    tool, *fixed = verbs[sys.argv[1]]
+    cmd = [str(BIN / tool), *fixed, *sys.argv[2:]]
     env = dict(os.environ, PATH=f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}")
     env.pop("PYTHONPATH", None)
     return subprocess.run(cmd, cwd=ROOT, env=env).returncode

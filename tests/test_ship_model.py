@@ -69,7 +69,7 @@ def test_port_and_starboard_turns_mirror(paper, ship):
 
 def test_heave_and_pitch_settle_on_their_hydrostatic_springs(ship):
     """A steady downward force F sinks the ship F / (rho g A_WP); a moment M trims it
-    M / (rho g V GM_L); the damped oscillation decays (exact linear statics, 1e-6)."""
+    M / (rho g V GM_L); the damped oscillation decays (exact linear hydrostatics, 1e-6)."""
     s = ShipState(u=0.0).array()
     force, moment = -200.0, 300.0
     for _ in range(40000):

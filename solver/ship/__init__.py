@@ -1,1 +1,2 @@
-"""The ship: hull geometry and hydrostatics (manoeuvring model to follow)."""
+"""The ship: hull geometry and hydrostatics, the MMG manoeuvring model (hull, propeller, rudder),
+steering, the equations of motion, the open-water calibration and FSICR."""

@@ -5,7 +5,7 @@ y to port, z up, origin at midship on the design waterline. The MMG model (solve
 works in its own axes (y to starboard, yaw to starboard); this class converts at its edge.
 
 In-plane motion: the MMG equations with external (ice) forces X_E = F_x, Y_E = -F_y,
-N_E = -M_z added. Vertical motion, decoupled linear oscillators about the rest floatation:
+N_E = -M_z added. Vertical motion, decoupled linear oscillators about the rest flotation:
 
     (m + A_33) zeta''  + B_33 zeta'  + rho g A_WP zeta       = F_z
     (I_yy + A_55) theta'' + B_55 theta' + rho g V GM_L theta = M_theta
