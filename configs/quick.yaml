@@ -1,6 +1,7 @@
 # A tiny study of the same shape as paper.yaml (named cases plus shape, modulus and rudder
 # sweeps), small enough for the tests: fields of a few hundred floes. Not physics: use
-# paper.yaml for answers.
+# paper.yaml for answers. Every key: solver/config/config.schema.yaml; how a study is
+# built: README.md#writing-a-study
 #
 #   snakemake --cores 2 --configfile configs/quick.yaml
 
