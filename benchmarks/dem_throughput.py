@@ -20,7 +20,7 @@ import numpy as np
 import warp as wp
 
 from solver.config import load_study
-from solver.dem.model import FloeDEM
+from solver.dem import FloeDEM
 from solver.ice import inject
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -45,15 +45,16 @@ def lattice_dem(n: int, device: str) -> FloeDEM:
 
 def measure(dem: FloeDEM, steps: int) -> float:
     rng = np.random.default_rng(1)
-    v = np.zeros((dem.n, 3))
-    v[:, :2] = rng.uniform(-0.2, 0.2, (dem.n, 2))
-    dem.v.assign(v)
-    dem.run(100)  # warm-up: load, capture
-    wp.synchronize_device(dem.device)
+    n = dem.model.n
+    v = np.zeros((n, 3))
+    v[:, :2] = rng.uniform(-0.2, 0.2, (n, 2))
+    dem.state.v.assign(v)
+    dem.stepper.run(100)  # warm-up: load, capture
+    wp.synchronize_device(dem.model.device)
     start = time.perf_counter()
-    dem.run(steps)
-    wp.synchronize_device(dem.device)
-    return dem.n * steps / (time.perf_counter() - start)
+    dem.stepper.run(steps)
+    wp.synchronize_device(dem.model.device)
+    return n * steps / (time.perf_counter() - start)
 
 
 def main() -> None:
@@ -72,12 +73,13 @@ def main() -> None:
             dem = dem_from_field(cases[case]["ice"], device)
             steps = args.steps or (300 if device == "cpu" else 5000)
             rate = measure(dem, steps)
-            print(f"{name:<22} {device:<8} {dem.n:>8} {dem.dt:>9.2e} {rate:>14.3e}", flush=True)
+            print(f"{name:<22} {device:<8} {dem.model.n:>8} {dem.stepper.dt:>9.2e} {rate:>14.3e}",
+                  flush=True)
         if args.large and device.startswith("cuda"):
             for n in (100_000, 1_000_000):
                 dem = lattice_dem(n, device)
                 rate = measure(dem, args.steps or (2000 if n < 500_000 else 500))
-                print(f"{f'lattice {n:.0e}':<22} {device:<8} {dem.n:>8} {dem.dt:>9.2e} "
+                print(f"{f'lattice {n:.0e}':<22} {device:<8} {dem.model.n:>8} {dem.stepper.dt:>9.2e} "
                       f"{rate:>14.3e}", flush=True)
 
 

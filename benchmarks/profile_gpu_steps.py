@@ -30,27 +30,28 @@ def main() -> None:
         dem = lattice_dem(n, "cuda:0")
         v = np.zeros((n, 3))
         v[:, :2] = np.random.default_rng(1).uniform(-0.2, 0.2, (n, 2))
-        dem.v.assign(v)
-        dem.step(5)
+        dem.state.v.assign(v)
+        stepper = dem.stepper
+        stepper.step(5)
         wp.synchronize()
         start = time.perf_counter()
         for _ in range(20):
-            dem.grid.build(dem.x32, float(2 * dem.radius_max))
+            stepper.grid.build(dem.state.x32, float(2 * dem.model.radius_max))
         wp.synchronize()
         t_grid = (time.perf_counter() - start) / 20
         start = time.perf_counter()
-        dem.step(20)
+        stepper.step(20)
         wp.synchronize()
         t_step = (time.perf_counter() - start) / 20
-        dem.run(100)
+        stepper.run(100)
         wp.synchronize()
         start = time.perf_counter()
-        dem.run(200)
+        stepper.run(200)
         wp.synchronize()
         t_run = (time.perf_counter() - start) / 200
         print(f"n={n} deterministic={kernels._DETERMINISTIC} grid build {t_grid * 1e3:.3f} ms, "
               f"step {t_step * 1e3:.3f} ms, graph step {t_run * 1e3:.3f} ms = {n / t_run:.3e} "
-              f"floe-steps/s (grid outside graph: {dem._grid_outside_graph})", flush=True)
+              f"floe-steps/s (grid outside graph: {stepper.grid_outside_graph})", flush=True)
 
 
 if __name__ == "__main__":

@@ -102,20 +102,19 @@ def simulate_case(case: dict, ice: xr.Dataset | None, out_path=None, device: str
     n_sub = 1
     has_ice = ice is not None and case.get("ice") is not None and ice.sizes.get("floe", 0) > 0
     if has_ice:
-        dem = dem_from_case(case, ice, device=device)
         # an even number of steps (the captured graph alternates two contact buffers), in
-        # whole long steps of the multirate scheme
-        n_sub = dem.substeps(dt_s, case["dem"]["time_step_safety"], case["dem"]["multirate"])
+        # whole long steps of the multirate scheme; floes at rest, away from the hull and
+        # flow, are skipped
+        dem = dem_from_case(case, ice, device=device, cull=True, mesh_moving=True,
+                            zone_x_m=ship.lpp_m / 6.0)
+        n_sub = dem.stepper.steps_per_interval
         region = case["ice"]["region"]
         if region["kind"] == "channel" and region.get("walls"):
             # the channel's edges: fixed walls (normals into the channel)
             half, y0 = 0.5 * region["width_m"], region.get("centre_y_m", 0.0)
-            dem.add_plane((0.0, y0 - half, 0.0), (0.0, 1.0, 0.0))
-            dem.add_plane((0.0, y0 + half, 0.0), (0.0, -1.0, 0.0))
-        dem.set_mesh(body_v, body_t)
-        dem.mesh_moving = True
-        dem.cull = True          # floes at rest, away from the hull and flow, are skipped
-        dem.zone_x = ship.lpp_m / 6.0
+            dem.bodies.add_plane((0.0, y0 - half, 0.0), (0.0, 1.0, 0.0))
+            dem.bodies.add_plane((0.0, y0 + half, 0.0), (0.0, -1.0, 0.0))
+        dem.bodies.set_mesh(body_v, body_t)
         cfg = case["ship"]
         prop_at = (cfg["propeller"]["x_from_ap_m"] - 0.5 * cfg["lpp_m"], 0.0,
                    cfg["propeller"]["z_from_keel_m"] - cfg["draught_m"])
@@ -123,9 +122,9 @@ def simulate_case(case: dict, ice: xr.Dataset | None, out_path=None, device: str
             pv, pt = panel_mesh(cfg, ship.rho_kg_m3, case["flow"]["panels_length"],
                                 case["flow"]["panels_girth"])
             pv = pv - np.array([0.5 * cfg["lpp_m"], 0.0, cfg["draught_m"]])
-            flow = FlowModel(dem, pv, pt, case["flow"], prop_at,
+            flow = FlowModel(dem.state, pv, pt, case["flow"], prop_at,
                              0.5 * cfg["propeller"]["diameter_m"], ship.rho_kg_m3, ship.lpp_m)
-    device_name = dem.device if dem is not None else "cpu (no floes: ship equations only)"
+    device_name = dem.model.device if dem is not None else "cpu (no floes: ship equations only)"
     freeze_behind_m = case["dem"]["freeze_behind_stern_m"] if dem is not None else None
     freeze_beyond_m = case["dem"]["freeze_beyond_hull_m"] if dem is not None else None
     out_every = max(1, int(round(case["output"]["interval_s"] / dt_s)))
@@ -160,13 +159,13 @@ def simulate_case(case: dict, ice: xr.Dataset | None, out_path=None, device: str
             hull_contacts=acc["hull_contacts"] / n, floe_contacts=0.0, floe_kinetic_energy=0.0,
             contact_dissipation=0.0, max_overlap=0.0, floes_awake=0.0, floes_frozen=0.0)
         if dem is not None:
-            vals["floe_contacts"] = float(dem.n_contacts.numpy().sum())
-            e = dem.energies()
+            vals["floe_contacts"] = float(dem.state.n_contacts.numpy().sum())
+            e = dem.diagnostics.energies()
             vals["floe_kinetic_energy"] = e["kinetic_j"]
             vals["contact_dissipation"] = e["dissipated_j"]
-            vals["max_overlap"] = float(dem.max_depth.numpy().max())
-            vals["floes_awake"] = float(dem.awake.numpy().sum())
-            vals["floes_frozen"] = float(dem.n_frozen())
+            vals["max_overlap"] = float(dem.state.max_depth.numpy().max())
+            vals["floes_awake"] = float(dem.state.awake.numpy().sum())
+            vals["floes_frozen"] = float(dem.state.n_frozen())
         for name in SERIES:
             rec[name].append(vals[name])
         zone_rec.append(acc["zone"] / n)
@@ -175,8 +174,8 @@ def simulate_case(case: dict, ice: xr.Dataset | None, out_path=None, device: str
     def snapshot():
         if dem is None:
             return
-        x = dem.x.numpy()
-        q = dem.q.numpy()
+        x = dem.state.x.numpy()
+        q = dem.state.q.numpy()
         yaw = 2.0 * np.arctan2(q[:, 2], q[:, 3])
         snaps.append((x[:, 0].copy(), x[:, 1].copy(), yaw))
         snap_t.append(t)
@@ -192,7 +191,7 @@ def simulate_case(case: dict, ice: xr.Dataset | None, out_path=None, device: str
             vel = (st.u * c - st.v * s, st.u * s + st.v * c,
                    st.heave_rate + st.pitch_rate * ship.x_flotation_m)
             omega = rot @ np.array([0.0, st.pitch_rate, 0.0]) + np.array([0.0, 0.0, st.r])
-            dem.set_mesh_pose(pos, quat, vel, omega)
+            dem.bodies.set_mesh_pose(pos, quat, vel, omega)
             if flow is not None and k % flow_every == 0:
                 loads = ship.loads(st, rudder, ship.rps if man.propelled else 0.0)
                 flow.update(pos, st.heading, st.u, st.v, st.r,
@@ -200,10 +199,10 @@ def simulate_case(case: dict, ice: xr.Dataset | None, out_path=None, device: str
             if (freeze_behind_m is not None or freeze_beyond_m is not None) and k % flow_every == 0:
                 # the far wake (along the course) or the far field (from the hull's
                 # waterline rectangle): held still, and let go when the hull comes back
-                dem.freeze_far_field((st.x0, st.y0), st.heading, 0.5 * ship.lpp_m,
-                                     0.5 * ship.mmg.beam_m, freeze_behind_m, freeze_beyond_m)
-            dem.run(n_sub, graph_steps=n_sub)
-            load = dem.take_mesh_load()
+                dem.stepper.freeze_far_field((st.x0, st.y0), st.heading, 0.5 * ship.lpp_m,
+                                             0.5 * ship.mmg.beam_m, freeze_behind_m, freeze_beyond_m)
+            dem.stepper.run(n_sub, graph_steps=n_sub)
+            load = dem.bodies.take_mesh_load(dem.state.steps)
             f_body = rot.T @ load["force"]
             m_body = rot.T @ load["torque"]
             wrench = np.concatenate([f_body, m_body])
@@ -217,7 +216,8 @@ def simulate_case(case: dict, ice: xr.Dataset | None, out_path=None, device: str
         if k % out_every == 0:
             sample()
             if dem is not None:
-                dem.check(max_depth_fraction=case["dem"]["max_overlap_fraction"])
+                dem.diagnostics.check(dem.stepper.dt,
+                                      max_depth_fraction=case["dem"]["max_overlap_fraction"])
         if k % snap_every == 0:
             snapshot()
         progress(t)
@@ -259,12 +259,12 @@ def _dataset(case, ship, rec, zone_rec, snaps, snap_t, dem, dt_s, man) -> xr.Dat
     ds = xr.Dataset(data, coords=coords)
     ds.attrs.update(
         case_config=json.dumps(case, sort_keys=True), case_id=case["id"],
-        mode=case["manoeuvre"]["mode"], time_step_s=float(dem.dt) if dem is not None else dt_s,
+        mode=case["manoeuvre"]["mode"], time_step_s=float(dem.stepper.dt) if dem is not None else dt_s,
         ship_step_s=dt_s, rudder_execute_s=float(case["manoeuvre"]["rudder_start_s"]),
         lpp_m=float(ship.lpp_m), beam_m=float(ship.mmg.beam_m),
         scale_factor=float(case["ship"]["scale_factor"]),
         water_density_kg_m3=float(ship.rho_kg_m3),
-        n_floes=int(dem.n) if dem is not None else 0)
+        n_floes=int(dem.model.n) if dem is not None else 0)
     return ds
 
 

@@ -7,7 +7,7 @@ import pytest
 import warp as wp
 from conftest import box_mesh, prism_mesh
 
-from solver.dem.model import ContactSettings, DivergenceError, FloeDEM, WaterSettings
+from solver.dem import ContactSettings, DivergenceError, FloeDEM, WaterSettings
 
 wp.config.quiet = True
 DEVICES = ["cpu"] + (["cuda:0"] if wp.is_cuda_available() else [])
@@ -24,10 +24,10 @@ def test_floe_settles_at_its_draft_and_heaves_at_the_hydrostatic_period(device, 
                   z=[Z_EQ + 0.002], dt_safety=0.05)
     z = []
     for _ in range(1500):
-        dem.step()
-        z.append(dem.x.numpy()[0, 2])
+        dem.stepper.step()
+        z.append(dem.state.x.numpy()[0, 2])
     s = np.array(z) - Z_EQ
-    t = dem.dt * np.arange(1, len(z) + 1)
+    t = dem.stepper.dt * np.arange(1, len(z) + 1)
     ups = t[1:][(s[:-1] < 0) & (s[1:] >= 0)]
     period = np.diff(ups).mean()
     assert period == pytest.approx(2 * math.pi * math.sqrt(RHO_I * H / (RHO_W * G)), rel=0.05)
@@ -37,10 +37,10 @@ def test_floe_settles_at_its_draft_and_heaves_at_the_hydrostatic_period(device, 
     dem = FloeDEM([[0.0, 0.0]], [0.3], [n_sides], [0.2], H, RHO_I, device=device,
                   z=[Z_EQ + 0.004])
     z = []
-    for _ in range(int(20.0 / dem.dt)):
-        dem.step()
-        z.append(dem.x.numpy()[0, 2])
-    tail = np.array(z[-int(2.0 / dem.dt):])
+    for _ in range(int(20.0 / dem.stepper.dt)):
+        dem.stepper.step()
+        z.append(dem.state.x.numpy()[0, 2])
+    tail = np.array(z[-int(2.0 / dem.stepper.dt):])
     draft = 0.5 * H - tail.mean()
     assert draft == pytest.approx(H * RHO_I / RHO_W, rel=0.01)
     assert np.ptp(tail) < 0.25 * 2 * 0.004
@@ -56,10 +56,10 @@ def collide(device, n_sides, model, restitution, steps):
                   water=STILL, contact=contact, device=device, dt_safety=0.02)
     v = np.zeros((2, 3))
     v[0, 0] = 0.1
-    dem.v.assign(v)
-    m = dem.mass.numpy()
-    p0 = (m[:, None] * dem.v.numpy()).sum(0)
-    dem.step(steps)
+    dem.state.v.assign(v)
+    m = dem.model.mass.numpy()
+    p0 = (m[:, None] * dem.state.v.numpy()).sum(0)
+    dem.stepper.step(steps)
     return dem, m, p0
 
 
@@ -68,7 +68,7 @@ def collide(device, n_sides, model, restitution, steps):
 @pytest.mark.parametrize("n_sides", [0, 4])
 def test_head_on_collision_conserves_momentum_and_rebounds_at_the_restitution(device, model, n_sides):
     dem, m, p0 = collide(device, n_sides, model, 0.5, 12000 if model == "hertz" else 3000)
-    v = dem.v.numpy()
+    v = dem.state.v.numpy()
     p1 = (m[:, None] * v).sum(0)
     assert np.abs(p1 - p0).max() <= 1e-6 * np.abs(p0).max()
     assert v[1, 0] > v[0, 0], "the floes must have separated"
@@ -82,17 +82,16 @@ def pressed_floe(device, target: str, mu: float, press: float, along: float = 0.
     half = 0.2 * math.cos(math.pi / 4)
     if target == "floe":
         dem = FloeDEM([[0.0, 0.0], [2 * half, 0.0]], [0.0, 0.0], [4, 4], [0.2, 0.2], H, RHO_I,
-                      water=STILL, contact=contact, device=device, dt_safety=0.05)
-        dem.fixed.assign(np.array([1, 0], np.int32))
+                      water=STILL, contact=contact, device=device, dt_safety=0.05, fixed=[1, 0])
         i = 1
     else:
         dem = FloeDEM([[2 * half, 0.0]], [0.0], [4], [0.2], H, RHO_I, water=STILL,
                       contact=contact, device=device, dt_safety=0.05)
-        dem.set_mesh(*box_mesh((-1.0, -1.0, -0.5), (half, 1.0, 0.5)))
+        dem.bodies.set_mesh(*box_mesh((-1.0, -1.0, -0.5), (half, 1.0, 0.5)))
         i = 0
-    f = np.zeros((dem.n, 3))
+    f = np.zeros((dem.model.n, 3))
     f[i, 0], f[i, 1] = -press, along
-    dem.external_force.assign(f)
+    dem.state.external_force.assign(f)
     return dem, i
 
 
@@ -101,15 +100,15 @@ def pressed_floe(device, target: str, mu: float, press: float, along: float = 0.
 def test_sliding_floe_decelerates_at_the_friction_limit(device, target):
     mu, press = 0.3, 2.0
     dem, i = pressed_floe(device, target, mu, press)
-    dem.step(int(1.0 / dem.dt))  # let the normal spring settle (damped)
-    v = dem.v.numpy()
+    dem.stepper.step(int(1.0 / dem.stepper.dt))  # let the normal spring settle (damped)
+    v = dem.state.v.numpy()
     v[i, 1] = 0.1
-    dem.v.assign(v)
-    dem.step(5)
-    t0, v0 = dem.time, dem.v.numpy()[i, 1]
-    dem.step(int(0.2 / dem.dt))
-    decel = (v0 - dem.v.numpy()[i, 1]) / (dem.time - t0)
-    mass = dem.mass.numpy()[i]
+    dem.state.v.assign(v)
+    dem.stepper.step(5)
+    t0, v0 = dem.state.time, dem.state.v.numpy()[i, 1]
+    dem.stepper.step(int(0.2 / dem.stepper.dt))
+    decel = (v0 - dem.state.v.numpy()[i, 1]) / (dem.state.time - t0)
+    mass = dem.model.mass.numpy()[i]
     assert decel == pytest.approx(mu * press / mass, rel=0.05)
 
 
@@ -118,9 +117,9 @@ def test_sliding_floe_decelerates_at_the_friction_limit(device, target):
 def test_tangential_spring_holds_below_the_friction_limit(device, target):
     mu, press = 0.3, 2.0
     dem, i = pressed_floe(device, target, mu, press, along=0.5 * mu * press)
-    dem.step(int(3.0 / dem.dt))
-    y = dem.x.numpy()[i, 1]
-    vy = dem.v.numpy()[i, 1]
+    dem.stepper.step(int(3.0 / dem.stepper.dt))
+    y = dem.state.x.numpy()[i, 1]
+    vy = dem.state.v.numpy()[i, 1]
     assert abs(vy) < 1e-4
     assert 0.0 < y < 0.5 * mu * press / 1000.0 * 3  # a spring's stretch, not a slide
 
@@ -134,12 +133,11 @@ def test_hull_stem_striking_a_side_edge_gives_the_overlap_force(device):
     span = 0.5 * math.tan(math.radians(20))
     v, t = prism_mesh([[apex, 0.0], [apex + 0.5, -span], [apex + 0.5, span]], -0.5, 0.5)
     dem = FloeDEM([[0.0, 0.0]], [0.0], [4], [0.2], H, RHO_I, water=STILL, device=device,
-                  contact=ContactSettings(friction_ice_body=0.0))
-    dem.set_mesh(v, t)
-    assert dem.n_features > 0
-    dem.dt = 1e-12
-    dem.step()
-    fx = dem.body_force.numpy()[dem.mesh_body_id]
+                  contact=ContactSettings(friction_ice_body=0.0), dt=1e-12)
+    dem.bodies.set_mesh(v, t)
+    assert dem.bodies.n_features > 0
+    dem.stepper.step()
+    fx = dem.bodies.body_force.numpy()[dem.bodies.mesh_body_id]
     assert fx[0] == pytest.approx(1000.0 * depth, rel=0.02)  # the reaction on the wedge
     assert abs(fx[1]) < 1e-6 * 1000.0 * depth
 
@@ -159,11 +157,11 @@ def test_off_centre_strike_spins_a_square_but_not_a_circle(device, n_sides):
                   water=STILL, contact=contact, device=device, dt_safety=0.02)
     v = np.zeros((2, 3))
     v[1, 0] = 0.3
-    dem.v.assign(v)
-    dem.step(int(0.6 / dem.dt))
-    m, inertia = dem.mass.numpy()[0], dem.inertia.numpy()[0, 2]
-    dp = m * dem.v.numpy()[0]
-    wz = dem.w.numpy()[0, 2]
+    dem.state.v.assign(v)
+    dem.stepper.step(int(0.6 / dem.stepper.dt))
+    m, inertia = dem.model.mass.numpy()[0], dem.model.inertia.numpy()[0, 2]
+    dp = m * dem.state.v.numpy()[0]
+    wz = dem.state.w.numpy()[0, 2]
     assert np.linalg.norm(dp) > 1e-3, "the strike must have happened"
     if n_sides == 4:
         # Frictionless face contact at (-half, offset): J along +x, L_z = -offset J_x.
@@ -179,12 +177,12 @@ def test_same_run_twice_is_bitwise_identical(device):
     def run():
         dem = FloeDEM(xy, rng.uniform(0, 1, 40) * 0 + np.arange(40) * 0.1, [4] * 40, [0.15] * 40,
                       H, RHO_I, device=device)
-        dem.add_plane((-0.2, 0.0, 0.0), (1.0, 0.0, 0.0))
-        dem.add_plane((2.4, 0.0, 0.0), (-1.0, 0.0, 0.0), velocity=(-0.05, 0.0, 0.0))
-        dem.add_plane((0.0, -0.2, 0.0), (0.0, 1.0, 0.0))
-        dem.add_plane((0.0, 1.7, 0.0), (0.0, -1.0, 0.0))
-        dem.step(300)
-        return dem.state(), dem.body_force.numpy()
+        dem.bodies.add_plane((-0.2, 0.0, 0.0), (1.0, 0.0, 0.0))
+        dem.bodies.add_plane((2.4, 0.0, 0.0), (-1.0, 0.0, 0.0), velocity=(-0.05, 0.0, 0.0))
+        dem.bodies.add_plane((0.0, -0.2, 0.0), (0.0, 1.0, 0.0))
+        dem.bodies.add_plane((0.0, 1.7, 0.0), (0.0, -1.0, 0.0))
+        dem.stepper.step(300)
+        return dem.state.arrays(), dem.bodies.body_force.numpy()
     (a, fa), (b, fb) = run(), run()
     for k in a:
         assert np.array_equal(a[k], b[k]), k
@@ -210,13 +208,13 @@ def test_floe_rising_under_another_lifts_it_without_gaining_energy(device):
     dem = stacked(device, STILL, 1.0, 0.01)
     books, kinetic = [], []
     for _ in range(60):
-        dem.step(int(round(0.005 / dem.dt)))
-        e = dem.energies()
+        dem.stepper.step(int(round(0.005 / dem.stepper.dt)))
+        e = dem.diagnostics.energies()
         books.append(e["kinetic_j"] + e["potential_j"] + e["elastic_j"])
         kinetic.append(e["kinetic_j"])
     assert max(kinetic) > 0.03                               # it did rise and strike
     assert abs(books[-1] - books[0]) < 0.05 * max(kinetic)
-    assert np.abs(dem.v.numpy()[:, :2]).max() < 1e-9          # straight up, no sideways kick
+    assert np.abs(dem.state.v.numpy()[:, :2]).max() < 1e-9    # straight up, no sideways kick
 
 
 @pytest.mark.parametrize("device", DEVICES)
@@ -231,10 +229,10 @@ def test_floes_that_start_deep_in_each_other_are_eased_apart_not_thrown(device):
                   contact=contact, device=device)
     fastest = 0.0
     for _ in range(40):
-        dem.step(int(round(0.05 / dem.dt)))
-        fastest = max(fastest, float(np.abs(dem.v.numpy()).max()))
+        dem.stepper.step(int(round(0.05 / dem.stepper.dt)))
+        fastest = max(fastest, float(np.abs(dem.state.v.numpy()).max()))
     assert fastest < 0.1
-    gap = np.diff(dem.x.numpy()[:, 0])[0] - width
+    gap = np.diff(dem.state.x.numpy()[:, 0])[0] - width
     assert gap > 0.0
 
 
@@ -247,8 +245,8 @@ def test_two_stacked_floes_float_at_the_hydrostatic_drafts(device):
     dem = stacked(device, WaterSettings(), 0.3, 0.001)
     z = []
     for _ in range(100):
-        dem.step(int(round(0.1 / dem.dt)))
-        z.append(dem.x.numpy()[:, 2].copy())
+        dem.stepper.step(int(round(0.1 / dem.stepper.dt)))
+        z.append(dem.state.x.numpy()[:, 2].copy())
     upper, lower = np.array(z[-20:]).T
     draft = 0.5 * H - upper.mean()
     assert draft == pytest.approx((2 * RHO_I / RHO_W - 1) * H, rel=0.01)
@@ -262,11 +260,11 @@ def test_far_too_large_time_step_stops_with_the_floe_and_time(device):
                   device=device, dt=0.5)
     v = np.zeros((2, 3))
     v[0, 0] = 1.0
-    dem.v.assign(v)
+    dem.state.v.assign(v)
     with pytest.raises(DivergenceError, match=r"floe \d+: .* at t = [0-9.]+ s"):
         for _ in range(50):
-            dem.step()
-            dem.check()
+            dem.stepper.step()
+            dem.diagnostics.check(dem.stepper.dt)
 
 
 def boxed_field(device, n=500, seed=3):
@@ -281,36 +279,36 @@ def boxed_field(device, n=500, seed=3):
     lo, hi = -pitch / 2, (k - 0.5) * pitch
     for point, normal in (((lo, 0, 0), (1, 0, 0)), ((hi, 0, 0), (-1, 0, 0)),
                           ((0, lo, 0), (0, 1, 0)), ((0, hi, 0), (0, -1, 0))):
-        dem.add_plane(point, normal)
+        dem.bodies.add_plane(point, normal)
     v = np.zeros((n, 3))
     v[:, :2] = rng.uniform(-0.2, 0.2, (n, 2))
-    dem.v.assign(v)
+    dem.state.v.assign(v)
     return dem
 
 
 def aggregates(dem):
-    v, f = dem.v.numpy(), dem.force.numpy()
-    m = dem.mass.numpy()
+    v, f = dem.state.v.numpy(), dem.state.force.numpy()
+    m = dem.model.mass.numpy()
     return {"momentum": np.abs((m[:, None] * v).sum(0)[:2]).sum(),
             "kinetic": float(0.5 * (m * (v ** 2).sum(1)).sum()),
             "horizontal_force": float(np.linalg.norm(f[:, :2], axis=1).mean()),
-            "contacts": int(dem.n_contacts.numpy().sum())}
+            "contacts": int(dem.state.n_contacts.numpy().sum())}
 
 
 @pytest.mark.skipif(not wp.is_cuda_available(), reason="needs a CUDA device")
 def test_cpu_and_cuda_agree_on_a_500_floe_field():
     """Per floe to 1e-9 m over the first 20 steps; aggregates within 1 % after 2000."""
     cpu, gpu = boxed_field("cpu"), boxed_field("cuda:0")
-    cpu.step(20)
-    gpu.step(20)
-    assert np.abs(cpu.x.numpy() - gpu.x.numpy()).max() < 1e-9
-    cpu.step(1980)
-    gpu.run(1980)
+    cpu.stepper.step(20)
+    gpu.stepper.step(20)
+    assert np.abs(cpu.state.x.numpy() - gpu.state.x.numpy()).max() < 1e-9
+    cpu.stepper.step(1980)
+    gpu.stepper.run(1980)
     a, b = aggregates(cpu), aggregates(gpu)
     assert a["contacts"] > 0
     for key in ("kinetic", "horizontal_force"):
         assert b[key] == pytest.approx(a[key], rel=0.01), key
-    total_p = (cpu.mass.numpy() * np.linalg.norm(cpu.v.numpy(), axis=1)).sum()
+    total_p = (cpu.model.mass.numpy() * np.linalg.norm(cpu.state.v.numpy(), axis=1)).sum()
     assert abs(a["momentum"] - b["momentum"]) < 0.01 * total_p
     assert abs(a["contacts"] - b["contacts"]) <= 0.02 * a["contacts"] + 2
 
@@ -320,12 +318,12 @@ def test_graph_replay_matches_step_by_step(device):
     """A captured graph (hash-grid rebuild included) gives bitwise the same run, long enough
     for floes to cross grid cells (0.2 m/s for 7 s against 0.28 m cells)."""
     a, b = boxed_field(device, n=200), boxed_field(device, n=200)
-    a.step(2000)
-    b.run(2000, graph_steps=50)
-    assert b.steps == 2000
-    moved = np.abs(a.x.numpy() - boxed_field(device, n=200).x.numpy())[:, :2].max()
+    a.stepper.step(2000)
+    b.stepper.run(2000, graph_steps=50)
+    assert b.state.steps == 2000
+    moved = np.abs(a.state.x.numpy() - boxed_field(device, n=200).state.x.numpy())[:, :2].max()
     assert moved > 0.3
-    assert np.array_equal(a.x.numpy(), b.x.numpy())
+    assert np.array_equal(a.state.x.numpy(), b.state.x.numpy())
 
 
 def test_compaction_by_a_moving_wall_closes_the_energy_books():
@@ -349,25 +347,24 @@ def test_compaction_by_a_moving_wall_closes_the_energy_books():
     field = inject(ice)
     assert field.n_floes == 2000
     dem = FloeDEM(np.column_stack([field.x_m, field.y_m]), field.theta_rad, [4] * 2000,
-                  field.shape.circumradius_m, h, 900.0, device="cpu")
-    dem.add_plane((0.0, 0.0, 0.0), (1.0, 0.0, 0.0))
-    dem.add_plane((0.0, -width / 2, 0.0), (0.0, 1.0, 0.0))
-    dem.add_plane((0.0, width / 2, 0.0), (0.0, -1.0, 0.0))
-    dem.add_plane((length, 0.0, 0.0), (-1.0, 0.0, 0.0), velocity=(-0.05, 0.0, 0.0))
-    dem.track_energy = True
-    e0 = dem.energies()
+                  field.shape.circumradius_m, h, 900.0, device="cpu", track_energy=True)
+    dem.bodies.add_plane((0.0, 0.0, 0.0), (1.0, 0.0, 0.0))
+    dem.bodies.add_plane((0.0, -width / 2, 0.0), (0.0, 1.0, 0.0))
+    dem.bodies.add_plane((0.0, width / 2, 0.0), (0.0, -1.0, 0.0))
+    dem.bodies.add_plane((length, 0.0, 0.0), (-1.0, 0.0, 0.0), velocity=(-0.05, 0.0, 0.0))
+    e0 = dem.diagnostics.energies()
     start = e0["kinetic_j"] + e0["potential_j"] + e0["elastic_j"]
     deepest = 0.0
     for _ in range(6):
-        dem.step(int(0.5 / dem.dt))
-        deepest = max(deepest, float(dem.max_depth.numpy().max()))
-    e = dem.energies()
-    assert dem.body_force.numpy()[3, 0] > 0.0  # the floes push back on the moving wall (+x)
+        dem.stepper.step(int(0.5 / dem.stepper.dt))
+        deepest = max(deepest, float(dem.state.max_depth.numpy().max()))
+    e = dem.diagnostics.energies()
+    assert dem.bodies.body_force.numpy()[3, 0] > 0.0  # the floes push back on the moving wall (+x)
     total = e["kinetic_j"] + e["potential_j"] + e["elastic_j"] + e["dissipated_j"] - start
     assert e["body_work_j"] > 0.05 and e["dissipated_j"] > 0.0
     assert total == pytest.approx(e["body_work_j"], rel=0.02)
     assert deepest < 0.10 * h
-    assert int(dem.n_contacts.numpy().sum()) > 100
+    assert int(dem.state.n_contacts.numpy().sum()) > 100
 
 
 def test_dem_builds_from_a_case_and_its_ice_file(tmp_path):
@@ -381,17 +378,17 @@ def test_dem_builds_from_a_case_and_its_ice_file(tmp_path):
     inject_case(case, tmp_path / "ice.nc")
     ice = xr.load_dataset(tmp_path / "ice.nc")
     dem = dem_from_case(case, ice, device="cpu")
-    assert dem.n == ice.sizes["floe"]
-    assert np.allclose(dem.x.numpy()[:, :2], np.column_stack([ice.x, ice.y]))
-    assert np.allclose(dem.mass.numpy(), ice.mass.values)
+    assert dem.model.n == ice.sizes["floe"]
+    assert np.allclose(dem.state.x.numpy()[:, :2], np.column_stack([ice.x, ice.y]))
+    assert np.allclose(dem.model.mass.numpy(), ice.mass.values)
     # Level floes at rest float in equilibrium: the first step leaves them in place.
-    dem.step(10)
-    assert np.abs(dem.v.numpy()).max() < 1e-9
-    assert dem.contact_stiffness() == case["contact"]["normal_stiffness_N_m"]
+    dem.stepper.step(10)
+    assert np.abs(dem.state.v.numpy()).max() < 1e-9
+    assert dem.model.contact_stiffness() == case["contact"]["normal_stiffness_N_m"]
     case["contact"]["stiffness_from"] = "modulus"
     stiff = dem_from_case(case, ice, device="cpu")
     # K = (pi/4) E* h with E* = E / (1 - nu^2) against a rigid body (the larger of the two).
-    assert stiff.contact_stiffness() == pytest.approx(
+    assert stiff.model.contact_stiffness() == pytest.approx(
         math.pi / 4 * 290e6 / (1 - 0.3 ** 2) * 0.05, rel=1e-12)
 
 
@@ -404,14 +401,13 @@ def test_culling_resting_floes_leaves_the_result_unchanged(device):
         n = 300
         k = 30
         ij = np.stack(np.meshgrid(np.arange(k), np.arange(n // k)), -1).reshape(-1, 2)
-        dem = FloeDEM(ij * 0.25, np.zeros(n), [4] * n, 0.1, 0.03, RHO_I, device=device)
-        dem.add_plane((-0.3, 0.0, 0.0), (1.0, 0.0, 0.0), velocity=(0.3, 0.0, 0.0))
-        dem.cull = cull
+        dem = FloeDEM(ij * 0.25, np.zeros(n), [4] * n, 0.1, 0.03, RHO_I, device=device, cull=cull)
+        dem.bodies.add_plane((-0.3, 0.0, 0.0), (1.0, 0.0, 0.0), velocity=(0.3, 0.0, 0.0))
         asleep = 0
         for _ in range(20):
-            dem.step(int(0.1 / dem.dt))
-            asleep = max(asleep, int((dem.awake.numpy() == 0).sum()))
-        return dem.x.numpy(), asleep, int((dem.v.numpy()[:, 0] > 0.01).sum())
+            dem.stepper.step(int(0.1 / dem.stepper.dt))
+            asleep = max(asleep, int((dem.state.awake.numpy() == 0).sum()))
+        return dem.state.x.numpy(), asleep, int((dem.state.v.numpy()[:, 0] > 0.01).sum())
 
     x_all, _, moving = run(False)
     x_cull, asleep, _ = run(True)
@@ -429,19 +425,20 @@ def test_culling_in_captured_graphs_leaves_the_result_unchanged(device):
         n = 300
         k = 30
         ij = np.stack(np.meshgrid(np.arange(k), np.arange(n // k)), -1).reshape(-1, 2)
-        dem = FloeDEM(ij * 0.25, np.zeros(n), [4] * n, 0.1, 0.03, RHO_I, device=device)
-        dem.set_mesh(*box_mesh((-0.3, -0.4, -0.2), (0.3, 0.4, 0.2)))
-        dem.mesh_moving = True
-        dem.cull = cull
+        dem = FloeDEM(ij * 0.25, np.zeros(n), [4] * n, 0.1, 0.03, RHO_I, device=device,
+                      cull=cull, mesh_moving=True)
+        dem.bodies.set_mesh(*box_mesh((-0.3, -0.4, -0.2), (0.3, 0.4, 0.2)))
         speed = 0.3
-        n_sub = 2 * max(1, int(0.01 / dem.dt / 2))
+        dt = dem.stepper.dt
+        n_sub = 2 * max(1, int(0.01 / dt / 2))
         asleep = 0
         for s in range(200):
-            dem.set_mesh_pose((-0.5 + speed * s * n_sub * dem.dt, 1.1, 0.0), (0.0, 0.0, 0.0, 1.0),
-                              (speed, 0.0, 0.0))
-            dem.run(n_sub, graph_steps=n_sub)
-            asleep = max(asleep, int((dem.awake.numpy() == 0).sum()))
-        return dem.x.numpy(), asleep, int((np.linalg.norm(dem.v.numpy(), axis=1) > 0.01).sum())
+            dem.bodies.set_mesh_pose((-0.5 + speed * s * n_sub * dt, 1.1, 0.0), (0.0, 0.0, 0.0, 1.0),
+                                     (speed, 0.0, 0.0))
+            dem.stepper.run(n_sub, graph_steps=n_sub)
+            asleep = max(asleep, int((dem.state.awake.numpy() == 0).sum()))
+        v = dem.state.v.numpy()
+        return dem.state.x.numpy(), asleep, int((np.linalg.norm(v, axis=1) > 0.01).sum())
 
     x_all, _, moving = run(False)
     x_cull, asleep, _ = run(True)
@@ -453,7 +450,7 @@ def test_culling_in_captured_graphs_leaves_the_result_unchanged(device):
 @pytest.mark.parametrize("device", DEVICES)
 @pytest.mark.parametrize("stiffness", [1e3, 3e4])
 def test_a_frozen_floe_stays_put_and_turns_back_a_floe_that_hits_it(device, stiffness):
-    """FloeDEM.freeze (the far-wake cut-off of a channel tow): the frozen floe keeps its
+    """Stepper.freeze (the far-wake cut-off of a channel tow): the frozen floe keeps its
     position bit for bit through a hit, with culling on and by graph replay (nothing wakes
     it), while the floe that hits it rebounds, slower than it came: a fixed obstacle. At
     3e4 N/m the contact step is a few times shorter than the heave step: two rates, the
@@ -461,50 +458,50 @@ def test_a_frozen_floe_stays_put_and_turns_back_a_floe_that_hits_it(device, stif
     contact = ContactSettings(restitution=0.5, friction_ice_ice=0.0, normal_stiffness_n_m=stiffness)
     width = 2 * 0.2 * math.cos(math.pi / 4)
     dem = FloeDEM([[0.0, 0.0], [width + 0.05, 0.0]], [0.0, 0.0], [4, 4], [0.2, 0.2], H, RHO_I,
-                  water=STILL, contact=contact, device=device)
-    n_sub = dem.substeps(0.01, 0.1)
-    assert dem.coarse_ratio == 1 if stiffness < 1e4 else 1 < dem.coarse_ratio < dem.cull_interval
-    dem.cull = True
+                  water=STILL, contact=contact, device=device, interval_s=0.01, cull=True)
+    stepper, state = dem.stepper, dem.state
+    n_sub = stepper.steps_per_interval
+    assert stepper.coarse_ratio == 1 if stiffness < 1e4 else 1 < stepper.coarse_ratio < stepper.cull_interval
     v = np.zeros((2, 3))
     v[1, 0] = -0.1
-    dem.v.assign(v)
-    assert dem.freeze(np.array([True, False])) == 1
-    assert dem.freeze(np.array([True, False])) == 1     # freezing again changes nothing
-    x_frozen = dem.x.numpy()[0].copy()
+    state.v.assign(v)
+    assert stepper.freeze(np.array([True, False])) == 1
+    assert stepper.freeze(np.array([True, False])) == 1     # freezing again changes nothing
+    x_frozen = state.x.numpy()[0].copy()
     hit = False
     for _ in range(150):
-        dem.run(n_sub, graph_steps=n_sub)
-        hit = hit or int(dem.n_contacts.numpy()[1]) > 0
+        stepper.run(n_sub, graph_steps=n_sub)
+        hit = hit or int(state.n_contacts.numpy()[1]) > 0
     assert hit
-    assert np.array_equal(dem.x.numpy()[0], x_frozen)
-    assert dem.awake.numpy()[0] == 0
-    assert 0.0 < dem.v.numpy()[1, 0] < 0.1
+    assert np.array_equal(state.x.numpy()[0], x_frozen)
+    assert state.awake.numpy()[0] == 0
+    assert 0.0 < state.v.numpy()[1, 0] < 0.1
 
 
 @pytest.mark.parametrize("device", DEVICES)
 def test_a_released_floe_is_pushed_again(device):
-    """FloeDEM.release (the far-field cut-off's return): a frozen floe let go is at rest
+    """Stepper.release (the far-field cut-off's return): a frozen floe let go is at rest
     and asleep, and the next floe that hits it wakes it and pushes it on (momentum shared:
     the pair's x momentum after the hit within 2 % of what came in, water drag in between)."""
     contact = ContactSettings(restitution=0.5, friction_ice_ice=0.0, normal_stiffness_n_m=1e3)
     width = 2 * 0.2 * math.cos(math.pi / 4)
     dem = FloeDEM([[0.0, 0.0], [width + 0.05, 0.0]], [0.0, 0.0], [4, 4], [0.2, 0.2], H, RHO_I,
-                  water=STILL, contact=contact, device=device)
-    n_sub = dem.substeps(0.01, 0.1)
-    dem.cull = True
-    assert dem.freeze(np.array([True, False])) == 1
-    assert dem.release(np.array([False, True])) == 1     # not frozen: nothing to let go
-    assert dem.release(np.array([True, False])) == 0
-    assert dem.awake.numpy()[0] == 0 and dem.v.numpy()[0, 0] == 0.0
+                  water=STILL, contact=contact, device=device, interval_s=0.01, cull=True)
+    stepper, state = dem.stepper, dem.state
+    n_sub = stepper.steps_per_interval
+    assert stepper.freeze(np.array([True, False])) == 1
+    assert stepper.release(np.array([False, True])) == 1     # not frozen: nothing to let go
+    assert stepper.release(np.array([True, False])) == 0
+    assert state.awake.numpy()[0] == 0 and state.v.numpy()[0, 0] == 0.0
     v = np.zeros((2, 3))
     v[1, 0] = -0.1
-    dem.v.assign(v)
-    p_in = float(dem.mass.numpy()[1]) * -0.1
+    state.v.assign(v)
+    p_in = float(dem.model.mass.numpy()[1]) * -0.1
     for _ in range(100):
-        dem.run(n_sub, graph_steps=n_sub)
-    vx = dem.v.numpy()[:, 0]
-    assert dem.awake.numpy()[0] == 1 and vx[0] < -0.01
-    assert float(dem.mass.numpy() @ vx) == pytest.approx(p_in, rel=0.02)
+        stepper.run(n_sub, graph_steps=n_sub)
+    vx = state.v.numpy()[:, 0]
+    assert state.awake.numpy()[0] == 1 and vx[0] < -0.01
+    assert float(dem.model.mass.numpy() @ vx) == pytest.approx(p_in, rel=0.02)
 
 
 def _stiff_sparse_run(multirate, device, seconds=1.5):
@@ -518,19 +515,18 @@ def _stiff_sparse_run(multirate, device, seconds=1.5):
             keep.append(k)
     pts = pts[keep]
     contact = ContactSettings(stiffness_from="modulus", youngs_modulus_pa=200e6)
-    dem = FloeDEM(pts, np.zeros(len(pts)), [0] * len(pts), 0.1, 0.02, RHO_I, contact=contact,
-                  device=device)
-    dem.set_mesh(*box_mesh((-0.3, -0.25, -0.2), (0.3, 0.25, 0.2)))
-    dem.mesh_moving = True
-    dem.cull = True
     interval = 0.01
-    n_sub = dem.substeps(interval, 0.1, multirate)
+    dem = FloeDEM(pts, np.zeros(len(pts)), [0] * len(pts), 0.1, 0.02, RHO_I, contact=contact,
+                  device=device, interval_s=interval, multirate=multirate, cull=True,
+                  mesh_moving=True)
+    dem.bodies.set_mesh(*box_mesh((-0.3, -0.25, -0.2), (0.3, 0.25, 0.2)))
+    n_sub = dem.stepper.steps_per_interval
     force = []
     for s in range(int(seconds / interval)):
-        dem.set_mesh_pose((-0.5 + 0.3 * s * interval, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0),
-                          (0.3, 0.0, 0.0))
-        dem.run(n_sub, graph_steps=n_sub)
-        force.append(dem.take_mesh_load()["force"][0])
+        dem.bodies.set_mesh_pose((-0.5 + 0.3 * s * interval, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0),
+                                 (0.3, 0.0, 0.0))
+        dem.stepper.run(n_sub, graph_steps=n_sub)
+        force.append(dem.bodies.take_mesh_load(dem.state.steps)["force"][0])
     return dem, np.array(force)
 
 
@@ -542,7 +538,7 @@ def test_multirate_stepping_matches_one_short_step_for_all(device):
     drift; measured 0.2 % and 0.3 mm on the CPU)."""
     one, f_one = _stiff_sparse_run(False, device)
     two, f_two = _stiff_sparse_run(True, device)
-    assert two.coarse_ratio >= 20 and one.coarse_ratio == 1
+    assert two.stepper.coarse_ratio >= 20 and one.stepper.coarse_ratio == 1
     assert (np.abs(f_one) > 0).sum() > 20              # the box has met floes
     assert f_two.mean() == pytest.approx(f_one.mean(), rel=0.02)
-    assert np.abs(two.x.numpy() - one.x.numpy()).max() < 2e-3
+    assert np.abs(two.state.x.numpy() - one.state.x.numpy()).max() < 2e-3

@@ -4,7 +4,7 @@ that agree with an independent integration of its own half-breadth function."""
 import numpy as np
 import pytest
 
-from solver.dem.model import mesh_volume
+from solver.dem import mesh_volume
 from solver.ship.hull import HullForm
 
 

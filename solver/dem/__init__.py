@@ -1,6 +1,9 @@
 """The floe DEM (Warp): rigid prism floes with buoyancy, drag and contacts.
 
-`FloeDEM` holds and steps the floes; `dem_from_case` builds one from a case and its ice.nc.
+Split as Newton splits a simulation: `FloeModel` (static floe properties, contact law,
+water), `FloeState` (what changes), `Bodies` (walls, the hull mesh), `Stepper` (time steps,
+graphs, multirate, sleep, freeze) and `Diagnostics` (energies, checks); `FloeDEM` wires one
+of each, and `dem_from_case` builds one from a case and its ice.nc.
 """
 
 from __future__ import annotations
@@ -8,27 +11,37 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from .model import ContactSettings, DivergenceError, FloeDEM, WaterSettings, default_device, sharp_edge_points
+from .bodies import Bodies, mesh_volume, sharp_edge_points
+from .diagnostics import Diagnostics, DivergenceError
+from .floe_dem import FloeDEM
+from .model import ContactSettings, FloeModel, WaterSettings, default_device
+from .state import FloeState
+from .stepper import Stepper
 
-__all__ = ["ContactSettings", "DivergenceError", "FloeDEM", "WaterSettings", "default_device",
-           "dem_from_case", "sharp_edge_points"]
+__all__ = ["Bodies", "ContactSettings", "Diagnostics", "DivergenceError", "FloeDEM", "FloeModel",
+           "FloeState", "Stepper", "WaterSettings", "default_device", "dem_from_case",
+           "mesh_volume", "sharp_edge_points"]
 
 
-def dem_from_case(case: dict, ice: xr.Dataset, device: str | None = None) -> FloeDEM:
-    """The DEM of a validated case's floes (from its ice.nc), contact, water and dem settings.
+def dem_from_case(case: dict, ice: xr.Dataset, device: str | None = None, *, cull: bool = False,
+                  mesh_moving: bool = False, zone_x_m: float = 0.0) -> FloeDEM:
+    """The DEM of a validated case's floes (from its ice.nc), contact, water and dem settings,
+    its steps splitting the coupling interval dem.ship_step_s.
 
     Floes start level and at rest, floating at their draft. `device`: None takes the case's
-    `dem.device` (auto: CUDA where there is a GPU)."""
+    `dem.device` (auto: CUDA where there is a GPU). cull, mesh_moving, zone_x_m: see
+    Stepper and Bodies."""
     dem_cfg = case["dem"]
     if device is None and dem_cfg["device"] != "auto":
         device = "cuda:0" if dem_cfg["device"] == "cuda" else "cpu"
     n_floes = ice.sizes["floe"]
     density = case["ice"]["density_kg_m3"] if case.get("ice") else 900.0
-    dem = FloeDEM(np.column_stack([ice.x.values, ice.y.values]) if n_floes else np.zeros((0, 2)),
+    return FloeDEM(np.column_stack([ice.x.values, ice.y.values]) if n_floes else np.zeros((0, 2)),
                    ice.orientation.values, ice.n_sides.values if n_floes else np.zeros(0, int),
                    ice.circumradius.values, ice.thickness.values, density,
                    contact=ContactSettings.from_case(case["contact"]),
-                   water=WaterSettings.from_case(case["water"]), device=device,
-                   dt=dem_cfg["time_step_s"], dt_safety=dem_cfg["time_step_safety"])
-    dem.set_rest_speed(dem_cfg["rest_speed_m_s"])
-    return dem
+                   water=WaterSettings(**case["water"]), device=device,
+                   dt=dem_cfg["time_step_s"], dt_safety=dem_cfg["time_step_safety"],
+                   rest_speed_m_s=dem_cfg["rest_speed_m_s"], interval_s=dem_cfg["ship_step_s"],
+                   multirate=dem_cfg["multirate"], cull=cull, mesh_moving=mesh_moving,
+                   zone_x_m=zone_x_m)

@@ -85,12 +85,15 @@ def floe_flow(x: wp.array(dtype=wp.vec3d), points: wp.array(dtype=wp.vec3d),
 
 
 class FlowModel:
-    def __init__(self, dem, body_vertices, body_triangles, flow_cfg: dict, propeller_at_m,
+    """The flow at the floes of `floes` (a DEM state: its n, device and positions x are
+    read, its water_velocity written)."""
+
+    def __init__(self, floes, body_vertices, body_triangles, flow_cfg: dict, propeller_at_m,
                  propeller_radius_m: float, rho: float, lpp_m: float):
-        self.dem = dem
+        self.floes = floes
         self.cfg = flow_cfg
         self.panels = HullPanels(body_vertices, body_triangles) if flow_cfg["hull_flow"] else None
-        d = dem.device
+        d = floes.device
         self.tree = (PanelTree(self.panels.centres, cores_m=self.panels.cores_m)
                      if self.panels is not None else None)
         self.n_nodes = len(self.tree.start) if self.tree is not None else 0
@@ -117,7 +120,7 @@ class FlowModel:
 
     def update(self, position, heading: float, u: float, v: float, r: float,
                thrust_n: float, advance_speed_m_s: float) -> None:
-        if self.dem.n == 0:
+        if self.floes.n == 0:
             return
         if self.tree is not None:
             sigma = self.panels.strengths(u, v, r)
@@ -128,12 +131,12 @@ class FlowModel:
             self._sec.assign(sec)
         dv, r_inf = (far_wake(thrust_n, advance_speed_m_s, self.radius, self.rho)
                      if self.cfg["slipstream"] else (0.0, self.radius))
-        wp.launch(floe_flow, dim=self.dem.n, device=self.dem.device, inputs=[
-            self.dem.x, self._points, self._strengths, self._cores, wp.float64(self._core_max),
+        wp.launch(floe_flow, dim=self.floes.n, device=self.floes.device, inputs=[
+            self.floes.x, self._points, self._strengths, self._cores, wp.float64(self._core_max),
             self.n_nodes, self._node["centre"],
             self._node["size"], self._node["start"], self._node["end"], self._node["skip"],
             self._node["leaf"], self._q, self._dip, self._sec, wp.float64(OPENING),
             wp.vec3d(*map(float, position)), wp.float64(heading), wp.float64(self.cutoff),
             wp.vec3d(*map(float, self.prop_at)), wp.float64(dv), wp.float64(self.radius),
             wp.float64(r_inf), wp.float64(self.cfg["jet_spreading_rate"]),
-            self.dem.water_velocity])
+            self.floes.water_velocity])

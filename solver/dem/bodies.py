@@ -1,0 +1,169 @@
+"""The rigid bodies the floes meet: walls (half-spaces) and at most one triangle mesh (the
+hull), with the mesh's pose, its sharp-edge points, the bodies' reactions and the mesh's
+load sums."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import warp as wp
+
+
+def sharp_edge_points(vertices: np.ndarray, triangles: np.ndarray, angle_deg: float,
+                      spacing: float) -> np.ndarray:
+    """Points every `spacing` along mesh edges whose faces meet at more than `angle_deg`."""
+    v = vertices[triangles]
+    normals = np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0])
+    length = np.linalg.norm(normals, axis=1, keepdims=True)
+    normals /= np.where(length > 0, length, 1.0)            # degenerate faces: zero normal
+    edges: dict[tuple[int, int], list[int]] = {}
+    for t, tri in enumerate(triangles):
+        for a, b in ((tri[0], tri[1]), (tri[1], tri[2]), (tri[2], tri[0])):
+            edges.setdefault((min(a, b), max(a, b)), []).append(t)
+    cos_limit = math.cos(math.radians(angle_deg))
+    points = []
+    for (a, b), faces in edges.items():
+        if len(faces) == 2 and np.dot(normals[faces[0]], normals[faces[1]]) > cos_limit:
+            continue
+        pa, pb = vertices[a], vertices[b]
+        k = max(int(math.ceil(np.linalg.norm(pb - pa) / spacing)), 1)
+        for s in np.linspace(0.0, 1.0, k + 1):
+            points.append(pa + s * (pb - pa))
+    if not points:
+        return np.zeros((0, 3))
+    return np.unique(np.round(np.array(points), 12), axis=0)
+
+
+def mesh_volume(vertices: np.ndarray, triangles: np.ndarray) -> float:
+    """Signed volume of a closed triangle mesh (positive when its faces point outward)."""
+    v = vertices[triangles]
+    return float(np.einsum("ij,ij->i", v[:, 0], np.cross(v[:, 1], v[:, 2])).sum() / 6.0)
+
+
+class Bodies:
+    """Walls and the mesh body that the floes of `model` meet, on its device.
+
+    Body ids: the planes in the order added, then the mesh (`mesh_body_id`). `body_force`
+    and `body_torque` hold each body's reaction of the last step (N, N m); the mesh's
+    wrench (`mesh_wrench_sum`: force, torque about its origin), its force by hull zone
+    (`zone_force`: bow, midship and stern, port and starboard, split at +-zone_x_m of its
+    local x) and its contact count are summed over steps until `take_mesh_load`.
+    `mesh_moving`: each step moves the mesh on with its velocity (its owner sets the pose
+    and velocity every coupling interval); False: it stays where it was put. `revision` counts the changes
+    that allocate new body arrays (a captured graph holds the arrays of its capture).
+    """
+
+    def __init__(self, model, mesh_moving: bool = False, zone_x_m: float = 0.0):
+        self.device = d = model.device
+        self.model = model
+        self.mesh_moving = mesh_moving
+        self.zone_x_m = zone_x_m
+        self.revision = 0
+        self.planes: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
+        self.mesh = None
+        self.mesh_points = None            # the mesh's vertices (float32) and triangle indices,
+        self.mesh_triangles = None         # held while the wp.Mesh uses them
+        # position, velocity, angular velocity; orientation (x, y, z, w): device arrays, so
+        # a captured graph sees the pose the coupled ship model writes between launches
+        self.mesh_motion = wp.zeros(3, dtype=wp.vec3d, device=d)
+        self.mesh_orientation = wp.array([[0.0, 0.0, 0.0, 1.0]], dtype=wp.quatd, device=d)
+        self.mesh_box = wp.zeros(2, dtype=wp.vec3d, device=d)  # body-frame bounding box
+        self.feature_grid = wp.HashGrid(16, 16, 16, device=d)
+        self.feature_points = wp.zeros(1, dtype=wp.vec3, device=d)
+        self.feature_grid.build(self.feature_points, 1.0)
+        self.n_features = 0
+        self.zone_force = wp.zeros(6, dtype=wp.vec3d, device=d)
+        self.mesh_contacts = wp.zeros(1, dtype=wp.int32, device=d)
+        self.mesh_wrench_sum = wp.zeros(2, dtype=wp.vec3d, device=d)
+        self.load_from_step = 0            # the step count of the last take_mesh_load
+        self.plane_point, self.plane_normal, self.plane_velocity = self._plane_arrays()
+        self.body_force, self.body_torque = self._body_wrench_arrays()
+
+    @property
+    def mesh_body_id(self) -> int:
+        return len(self.planes)
+
+    @property
+    def planes_moving(self) -> bool:
+        return any(np.any(v) for _, _, v in self.planes)
+
+    def add_plane(self, point, normal, velocity=(0.0, 0.0, 0.0)) -> int:
+        """A rigid half-space; floes stay on the side `normal` points to. Returns its id."""
+        normal = np.asarray(normal, float)
+        self.planes.append((np.asarray(point, float), normal / np.linalg.norm(normal),
+                            np.asarray(velocity, float)))
+        self.plane_point, self.plane_normal, self.plane_velocity = self._plane_arrays()
+        self.body_force, self.body_torque = self._body_wrench_arrays()
+        self.revision += 1
+        return len(self.planes) - 1
+
+    def move_planes(self, dt: float) -> None:
+        """Advance moving walls by their velocity (in place: the step's reactions stay)."""
+        self.planes = [(p + v * dt, nrm, v) for p, nrm, v in self.planes]
+        self.plane_point.assign(np.array([p for p, _, _ in self.planes]))
+
+    def _plane_arrays(self) -> tuple[wp.array, wp.array, wp.array]:
+        """The planes' points, normals and velocities on the device (one unused plane where
+        there are none: the kernels take an array)."""
+        d = self.device
+        pts = np.array([p for p, _, _ in self.planes] or [[0.0, 0.0, 0.0]])
+        nrm = np.array([n for _, n, _ in self.planes] or [[0.0, 0.0, 1.0]])
+        vel = np.array([v for _, _, v in self.planes] or [[0.0, 0.0, 0.0]])
+        return (wp.array(pts, dtype=wp.vec3d, device=d), wp.array(nrm, dtype=wp.vec3d, device=d),
+                wp.array(vel, dtype=wp.vec3d, device=d))
+
+    def _body_wrench_arrays(self) -> tuple[wp.array, wp.array]:
+        """Zeroed reactions (force, torque) of every body."""
+        n_bodies = len(self.planes) + (1 if self.mesh is not None else 0)
+        return (wp.zeros(max(n_bodies, 1), dtype=wp.vec3d, device=self.device),
+                wp.zeros(max(n_bodies, 1), dtype=wp.vec3d, device=self.device))
+
+    def set_mesh(self, vertices, triangles, feature_angle_deg: float = 30.0,
+                 feature_spacing_m: float | None = None) -> int:
+        """A rigid body given as a closed, outward-oriented triangle mesh (body frame, m).
+
+        Its sharp edges (dihedral angle above `feature_angle_deg`) are sampled every
+        `feature_spacing_m` (a quarter of the smallest floe's inradius by default) for
+        the edge-against-floe contacts that vertex queries miss. Returns the body id.
+        """
+        vertices = np.asarray(vertices, float)
+        triangles = np.asarray(triangles, np.int32)
+        if mesh_volume(vertices, triangles) < 0.0:  # inside-out: turn every face
+            triangles = triangles[:, ::-1].copy()
+        self.mesh_points = wp.array(vertices.astype(np.float32), dtype=wp.vec3, device=self.device)
+        self.mesh_triangles = wp.array(triangles.ravel(), dtype=wp.int32, device=self.device)
+        self.mesh = wp.Mesh(points=self.mesh_points, indices=self.mesh_triangles)
+        spacing = feature_spacing_m or 0.25 * float(self.model.host["inradius"].min())
+        feats = sharp_edge_points(vertices, triangles, feature_angle_deg, spacing)
+        self.feature_points = wp.array(feats.astype(np.float32) if len(feats) else
+                                       np.zeros((1, 3), np.float32) + 1e9, dtype=wp.vec3,
+                                       device=self.device)
+        self.feature_grid.build(self.feature_points, float(max(2 * self.model.radius_max, spacing)))
+        self.n_features = len(feats)
+        self.mesh_box = wp.array(np.array([vertices.min(0), vertices.max(0)]), dtype=wp.vec3d,
+                                 device=self.device)
+        self.body_force, self.body_torque = self._body_wrench_arrays()
+        self.revision += 1
+        return self.mesh_body_id
+
+    def set_mesh_pose(self, position, quat_xyzw, velocity=(0.0, 0.0, 0.0), omega=(0.0, 0.0, 0.0)):
+        """Pose and motion of the mesh body (world frame, m, m/s, rad/s); the DEM does not
+        move it: its owner (the ship model) sets it every step."""
+        self.mesh_motion.assign(np.array([position, velocity, omega], float))
+        self.mesh_orientation.assign(np.asarray([quat_xyzw], float))
+
+    def take_mesh_load(self, steps: int) -> dict:
+        """The mesh body's load averaged over the steps since the last call, `steps` being
+        the state's step count now (world frame: force N, torque N m about the mesh origin,
+        zone forces (6, 3) N, contacts per step), and the sums cleared."""
+        since = steps - self.load_from_step
+        n = max(since, 1)
+        wrench = self.mesh_wrench_sum.numpy() / n
+        out = {"force": wrench[0], "torque": wrench[1], "zone_force": self.zone_force.numpy() / n,
+               "contacts": float(self.mesh_contacts.numpy()[0]) / n, "steps": since}
+        self.mesh_wrench_sum.zero_()
+        self.zone_force.zero_()
+        self.mesh_contacts.zero_()
+        self.load_from_step = steps
+        return out
