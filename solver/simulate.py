@@ -1,7 +1,9 @@
 """The coupled turning solver: the ship (solver.ship) and the floe DEM (solver.dem) in one
 time loop, recorded into run.nc (docs/data-format.md).
 
-Loop, every coupling interval dt_s (`dem.ship_step_s`, n DEM steps):
+`build` makes the ship, the DEM and the flow of a case, a `Recorder` keeps what run.nc
+holds, and `simulate_case` loops. Every coupling interval dt_s (`dem.ship_step_s`, n DEM
+steps):
  1. the hull mesh gets the ship's pose and velocity; the DEM moves it on every step;
  2. every `flow.update_interval_s`, the water velocity at the floes (solver.flow);
  3. n DEM steps (a captured graph where possible);
@@ -16,17 +18,18 @@ import json
 import math
 import sys
 import time
+from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
 
-from .dem import dem_from_case
+from .dem import FloeDEM, dem_from_case
 from .flow import FlowModel
 from .io import write_netcdf
 from .provenance import provenance_attrs
 from .ship.build import panel_mesh, ship_from_case
 from .ship.manoeuvre import Manoeuvre, step_ship
-from .ship.ship import ShipState
+from .ship.ship import Ship, ShipState
 
 ZONES = ["bow_port", "bow_starboard", "midship_port", "midship_starboard", "stern_port",
          "stern_starboard"]
@@ -90,31 +93,51 @@ class Progress:
               f"{rtf:.2f}, ETA {eta / 60:.1f} min", file=self.stream, flush=True)
 
 
-def simulate_case(case: dict, ice: xr.Dataset | None, out_path=None, device: str | None = None,
-                  progress_stream=sys.stderr) -> xr.Dataset:
-    wall0 = time.perf_counter()
+@dataclass
+class CoupledRun:
+    """A case made ready for the loop (see `build`): the ship, its manoeuvre, the coupling
+    interval (s), the floe DEM and the flow at the floes (None without floes, or without
+    hull flow and slipstream), the far-field freeze's distances (m; None: that rule is off)
+    and the cadences in coupling intervals: samples, floe snapshots, flow updates."""
+
+    ship: Ship
+    manoeuvre: Manoeuvre
+    ship_step_s: float
+    dem: FloeDEM | None
+    flow: FlowModel | None
+    freeze_behind_m: float | None
+    freeze_beyond_m: float | None
+    sample_every: int
+    snapshot_every: int
+    flow_every: int
+
+    @property
+    def device_name(self) -> str:
+        return self.dem.model.device if self.dem is not None else "cpu (no floes: ship equations only)"
+
+
+def build(case: dict, ice: xr.Dataset | None, device: str | None = None) -> CoupledRun:
+    """The ship, manoeuvre, DEM (floes, channel walls, the hull mesh), flow and freeze of a
+    validated case and its ice.nc."""
     ship = ship_from_case(case)
     man = Manoeuvre(case)
     dt_s = case["dem"]["ship_step_s"]
-    body_v, body_t = ship.mesh
     dem = None
     flow = None
-    n_sub = 1
     has_ice = ice is not None and case.get("ice") is not None and ice.sizes.get("floe", 0) > 0
     if has_ice:
-        # an even number of steps (the captured graph alternates two contact buffers), in
-        # whole long steps of the multirate scheme; floes at rest, away from the hull and
-        # flow, are skipped
+        # its steps split each interval into an even number (the captured graph alternates
+        # two contact buffers) of whole long steps; floes at rest, away from the hull and
+        # the flow, are skipped
         dem = dem_from_case(case, ice, device=device, cull=True, mesh_moving=True,
                             zone_x_m=ship.lpp_m / 6.0)
-        n_sub = dem.stepper.steps_per_interval
         region = case["ice"]["region"]
         if region["kind"] == "channel" and region.get("walls"):
             # the channel's edges: fixed walls (normals into the channel)
             half, y0 = 0.5 * region["width_m"], region.get("centre_y_m", 0.0)
             dem.bodies.add_plane((0.0, y0 - half, 0.0), (0.0, 1.0, 0.0))
             dem.bodies.add_plane((0.0, y0 + half, 0.0), (0.0, -1.0, 0.0))
-        dem.bodies.set_mesh(body_v, body_t)
+        dem.bodies.set_mesh(*ship.mesh)
         cfg = case["ship"]
         prop_at = (cfg["propeller"]["x_from_ap_m"] - 0.5 * cfg["lpp_m"], 0.0,
                    cfg["propeller"]["z_from_keel_m"] - cfg["draught_m"])
@@ -124,29 +147,48 @@ def simulate_case(case: dict, ice: xr.Dataset | None, out_path=None, device: str
             pv = pv - np.array([0.5 * cfg["lpp_m"], 0.0, cfg["draught_m"]])
             flow = FlowModel(dem.state, pv, pt, case["flow"], prop_at,
                              0.5 * cfg["propeller"]["diameter_m"], ship.rho_kg_m3, ship.lpp_m)
-    device_name = dem.model.device if dem is not None else "cpu (no floes: ship equations only)"
-    freeze_behind_m = case["dem"]["freeze_behind_stern_m"] if dem is not None else None
-    freeze_beyond_m = case["dem"]["freeze_beyond_hull_m"] if dem is not None else None
-    out_every = max(1, int(round(case["output"]["interval_s"] / dt_s)))
-    snap_every = max(1, int(round(case["output"]["snapshot_interval_s"] / dt_s)))
-    flow_every = max(1, int(round(case["flow"]["update_interval_s"] / dt_s)))
-    progress = Progress(case["id"], man.duration_s, case["output"]["progress_interval_s"],
-                        progress_stream)
+    return CoupledRun(
+        ship, man, dt_s, dem, flow,
+        freeze_behind_m=case["dem"]["freeze_behind_stern_m"] if dem is not None else None,
+        freeze_beyond_m=case["dem"]["freeze_beyond_hull_m"] if dem is not None else None,
+        sample_every=max(1, int(round(case["output"]["interval_s"] / dt_s))),
+        snapshot_every=max(1, int(round(case["output"]["snapshot_interval_s"] / dt_s))),
+        flow_every=max(1, int(round(case["flow"]["update_interval_s"] / dt_s))))
 
-    rec = {k: [] for k in ("time", *SERIES)}
-    zone_rec, snaps, snap_t = [], [], []
-    acc = {"ice": np.zeros(6), "zone": np.zeros((6, 3)), "hull_contacts": 0.0, "n": 0}
-    state = man.initial_state()
-    wrench = np.zeros(6)
-    t, k = 0.0, 0
-    rudder = 0.0
 
-    def sample():
-        st = ShipState.from_array(state)
+def _no_loads() -> dict:
+    return {"ice": np.zeros(6), "zone": np.zeros((6, 3)), "hull_contacts": 0.0, "n": 0}
+
+
+class Recorder:
+    """run.nc's contents as the loop makes them: the SERIES at every sample (the ice loads
+    and hull contacts averaged over the coupling intervals since the one before), the ice
+    force by hull zone (body axes, N) and the floes' snapshots (x, y m; yaw rad)."""
+
+    def __init__(self, run: CoupledRun):
+        self.run = run
+        self.series = {k: [] for k in ("time", *SERIES)}
+        self.zone_force = []
+        self.snapshots = []
+        self.snapshot_time = []
+        self.since_sample = _no_loads()   # the loads summed over the intervals since the last sample
+
+    def add_hull_load(self, zone_force_body, contacts: float) -> None:
+        self.since_sample["zone"] += zone_force_body
+        self.since_sample["hull_contacts"] += contacts
+
+    def add_interval(self, ice_wrench) -> None:
+        """One coupling interval with the ice wrench (body axes: N, N m about midship)."""
+        self.since_sample["ice"] += ice_wrench
+        self.since_sample["n"] += 1
+
+    def sample(self, t: float, ship_state: np.ndarray) -> None:
+        ship, man, dem = self.run.ship, self.run.manoeuvre, self.run.dem
+        st = ShipState.from_array(ship_state)
         loads = ship.loads(st, man.rudder_deg, ship.rps if man.propelled else 0.0)
-        n = max(acc["n"], 1)
-        ice_mean = acc["ice"] / n
-        rec["time"].append(t)
+        n = max(self.since_sample["n"], 1)
+        ice_mean = self.since_sample["ice"] / n
+        self.series["time"].append(t)
         vals = dict(
             x0=st.x0, y0=st.y0, heading=math.degrees(st.heading), heave=st.heave, roll=0.0,
             pitch=math.degrees(st.pitch), surge_velocity=st.u, sway_velocity=st.v,
@@ -156,8 +198,9 @@ def simulate_case(case: dict, ice: xr.Dataset | None, out_path=None, device: str
             ice_force_z=ice_mean[2], ice_yaw_moment=ice_mean[5],
             rudder_force_x=loads["rudder_force_x"], rudder_force_y=loads["rudder_force_y"],
             rudder_force_z=0.0, thrust=loads["thrust"], torque=loads["torque"],
-            hull_contacts=acc["hull_contacts"] / n, floe_contacts=0.0, floe_kinetic_energy=0.0,
-            contact_dissipation=0.0, max_overlap=0.0, floes_awake=0.0, floes_frozen=0.0)
+            hull_contacts=self.since_sample["hull_contacts"] / n, floe_contacts=0.0,
+            floe_kinetic_energy=0.0, contact_dissipation=0.0, max_overlap=0.0, floes_awake=0.0,
+            floes_frozen=0.0)
         if dem is not None:
             vals["floe_contacts"] = float(dem.state.n_contacts.numpy().sum())
             e = dem.diagnostics.energies()
@@ -167,104 +210,127 @@ def simulate_case(case: dict, ice: xr.Dataset | None, out_path=None, device: str
             vals["floes_awake"] = float(dem.state.awake.numpy().sum())
             vals["floes_frozen"] = float(dem.state.n_frozen())
         for name in SERIES:
-            rec[name].append(vals[name])
-        zone_rec.append(acc["zone"] / n)
-        acc.update(ice=np.zeros(6), zone=np.zeros((6, 3)), hull_contacts=0.0, n=0)
+            self.series[name].append(vals[name])
+        self.zone_force.append(self.since_sample["zone"] / n)
+        self.since_sample = _no_loads()
 
-    def snapshot():
-        if dem is None:
+    def snapshot(self, t: float) -> None:
+        if self.run.dem is None:
             return
-        x = dem.state.x.numpy()
-        q = dem.state.q.numpy()
+        x = self.run.dem.state.x.numpy()
+        q = self.run.dem.state.q.numpy()
         yaw = 2.0 * np.arctan2(q[:, 2], q[:, 3])
-        snaps.append((x[:, 0].copy(), x[:, 1].copy(), yaw))
-        snap_t.append(t)
+        self.snapshots.append((x[:, 0].copy(), x[:, 1].copy(), yaw))
+        self.snapshot_time.append(t)
 
-    sample()
-    snapshot()
+    def dataset(self, case: dict) -> xr.Dataset:
+        """run.nc's Dataset (docs/data-format.md), provenance aside."""
+        ship, dem, snaps = self.run.ship, self.run.dem, self.snapshots
+        data = {name: ("time", np.array(self.series[name], float), {"units": u, "long_name": ln})
+                for name, (u, ln) in SERIES.items()}
+        data["ice_force_zone"] = (("time", "zone", "axis"), np.array(self.zone_force, float),
+                                  {"units": "N", "long_name": "ice force by hull zone, body axes"})
+        if snaps:
+            data["floe_x"] = (("snapshot_time", "floe"), np.array([s[0] for s in snaps]),
+                              {"units": "m", "long_name": "floe centre x, earth frame"})
+            data["floe_y"] = (("snapshot_time", "floe"), np.array([s[1] for s in snaps]),
+                              {"units": "m", "long_name": "floe centre y, earth frame"})
+            data["floe_orientation"] = (("snapshot_time", "floe"), np.array([s[2] for s in snaps]),
+                                        {"units": "rad", "long_name": "floe yaw"})
+        outline = _waterline(ship)
+        data["hull_outline_x"] = ("hull_point", outline[:, 0],
+                                  {"units": "m", "long_name": "waterline outline x, body frame"})
+        data["hull_outline_y"] = ("hull_point", outline[:, 1],
+                                  {"units": "m", "long_name": "waterline outline y, body frame"})
+        coords = {"time": ("time", np.array(self.series["time"]),
+                           {"units": "s", "long_name": "simulated time"}),
+                  "zone": ("zone", ZONES), "axis": ("axis", ["x", "y", "z"])}
+        if snaps:
+            coords["snapshot_time"] = ("snapshot_time", np.array(self.snapshot_time),
+                                       {"units": "s", "long_name": "snapshot time"})
+        ds = xr.Dataset(data, coords=coords)
+        dt_s = self.run.ship_step_s
+        ds.attrs.update(
+            case_config=json.dumps(case, sort_keys=True), case_id=case["id"],
+            mode=case["manoeuvre"]["mode"],
+            time_step_s=float(dem.stepper.dt) if dem is not None else dt_s,
+            ship_step_s=dt_s, rudder_execute_s=float(case["manoeuvre"]["rudder_start_s"]),
+            lpp_m=float(ship.lpp_m), beam_m=float(ship.mmg.beam_m),
+            scale_factor=float(case["ship"]["scale_factor"]),
+            water_density_kg_m3=float(ship.rho_kg_m3),
+            n_floes=int(dem.model.n) if dem is not None else 0)
+        return ds
+
+
+def _ice_interval(run: CoupledRun, st: ShipState, k: int, rudder_deg: float):
+    """One coupling interval of the floes (interval k): the hull mesh put at the ship's pose,
+    the flow and the far-field freeze updated on their cadence, the DEM's steps. Returns
+    the ice wrench and zone forces in body axes and the hull contacts per step."""
+    ship, man, dem, flow = run.ship, run.manoeuvre, run.dem, run.flow
+    pos, quat = ship.pose(st)
+    rot = quat_matrix(quat)
+    c, s = math.cos(st.heading), math.sin(st.heading)
+    vel = (st.u * c - st.v * s, st.u * s + st.v * c,
+           st.heave_rate + st.pitch_rate * ship.x_flotation_m)
+    omega = rot @ np.array([0.0, st.pitch_rate, 0.0]) + np.array([0.0, 0.0, st.r])
+    dem.bodies.set_mesh_pose(pos, quat, vel, omega)
+    if flow is not None and k % run.flow_every == 0:
+        loads = ship.loads(st, rudder_deg, ship.rps if man.propelled else 0.0)
+        flow.update(pos, st.heading, st.u, st.v, st.r,
+                    loads["thrust"] if man.propelled else 0.0, loads["advance_speed"])
+    if (run.freeze_behind_m is not None or run.freeze_beyond_m is not None) and k % run.flow_every == 0:
+        # the far wake (along the course) or the far field (from the hull's waterline
+        # rectangle): held still, and let go when the hull comes back
+        dem.stepper.freeze_far_field((st.x0, st.y0), st.heading, 0.5 * ship.lpp_m,
+                                     0.5 * ship.mmg.beam_m, run.freeze_behind_m, run.freeze_beyond_m)
+    n_sub = dem.stepper.steps_per_interval
+    dem.stepper.run(n_sub, graph_steps=n_sub)
+    load = dem.bodies.take_mesh_load(dem.state.steps)
+    wrench = np.concatenate([rot.T @ load["force"], rot.T @ load["torque"]])
+    return wrench, np.array([rot.T @ z for z in load["zone_force"]]), load["contacts"]
+
+
+def simulate_case(case: dict, ice: xr.Dataset | None, out_path=None, device: str | None = None,
+                  progress_stream=sys.stderr) -> xr.Dataset:
+    """Run a validated case (with its ice.nc, or None in open water) to its manoeuvre's end;
+    returns run.nc's Dataset, written to `out_path` where given."""
+    wall0 = time.perf_counter()
+    run = build(case, ice, device)
+    man, dem = run.manoeuvre, run.dem
+    rec = Recorder(run)
+    progress = Progress(case["id"], man.duration_s, case["output"]["progress_interval_s"],
+                        progress_stream)
+    state = man.initial_state()
+    wrench = np.zeros(6)
+    t, k = 0.0, 0
+    rudder = 0.0
+    rec.sample(t, state)
+    rec.snapshot(t)
     while not man.finished(t, state):
-        st = ShipState.from_array(state)
         if dem is not None:
-            pos, quat = ship.pose(st)
-            rot = quat_matrix(quat)
-            c, s = math.cos(st.heading), math.sin(st.heading)
-            vel = (st.u * c - st.v * s, st.u * s + st.v * c,
-                   st.heave_rate + st.pitch_rate * ship.x_flotation_m)
-            omega = rot @ np.array([0.0, st.pitch_rate, 0.0]) + np.array([0.0, 0.0, st.r])
-            dem.bodies.set_mesh_pose(pos, quat, vel, omega)
-            if flow is not None and k % flow_every == 0:
-                loads = ship.loads(st, rudder, ship.rps if man.propelled else 0.0)
-                flow.update(pos, st.heading, st.u, st.v, st.r,
-                            loads["thrust"] if man.propelled else 0.0, loads["advance_speed"])
-            if (freeze_behind_m is not None or freeze_beyond_m is not None) and k % flow_every == 0:
-                # the far wake (along the course) or the far field (from the hull's
-                # waterline rectangle): held still, and let go when the hull comes back
-                dem.stepper.freeze_far_field((st.x0, st.y0), st.heading, 0.5 * ship.lpp_m,
-                                             0.5 * ship.mmg.beam_m, freeze_behind_m, freeze_beyond_m)
-            dem.stepper.run(n_sub, graph_steps=n_sub)
-            load = dem.bodies.take_mesh_load(dem.state.steps)
-            f_body = rot.T @ load["force"]
-            m_body = rot.T @ load["torque"]
-            wrench = np.concatenate([f_body, m_body])
-            acc["zone"] += np.array([rot.T @ z for z in load["zone_force"]])
-            acc["hull_contacts"] += load["contacts"]
-        acc["ice"] += wrench
-        acc["n"] += 1
-        state, rudder = step_ship(ship, man, t, state, dt_s, external=tuple(wrench))
+            wrench, zone_force, contacts = _ice_interval(run, ShipState.from_array(state), k, rudder)
+            rec.add_hull_load(zone_force, contacts)
+        rec.add_interval(wrench)
+        state, rudder = step_ship(run.ship, man, t, state, run.ship_step_s, external=tuple(wrench))
         k += 1
-        t = k * dt_s
-        if k % out_every == 0:
-            sample()
+        t = k * run.ship_step_s
+        if k % run.sample_every == 0:
+            rec.sample(t, state)
             if dem is not None:
                 dem.diagnostics.check(dem.stepper.dt,
                                       max_depth_fraction=case["dem"]["max_overlap_fraction"])
-        if k % snap_every == 0:
-            snapshot()
+        if k % run.snapshot_every == 0:
+            rec.snapshot(t)
         progress(t)
-    if acc["n"]:
-        sample()
+    if rec.since_sample["n"]:
+        rec.sample(t, state)
     progress(t, force=True)
     wall = time.perf_counter() - wall0
-    ds = _dataset(case, ship, rec, zone_rec, snaps, snap_t, dem, dt_s, man)
-    ds.attrs.update(provenance_attrs(str(device_name), wall))
+    ds = rec.dataset(case)
+    ds.attrs.update(provenance_attrs(run.device_name, wall))
     ds.attrs["provenance_real_time_factor"] = float(t / wall) if wall > 0 else math.nan
     if out_path is not None:
         write_netcdf(ds, out_path)
-    return ds
-
-
-def _dataset(case, ship, rec, zone_rec, snaps, snap_t, dem, dt_s, man) -> xr.Dataset:
-    time_s = np.array(rec["time"])
-    data = {name: ("time", np.array(rec[name], float), {"units": u, "long_name": ln})
-            for name, (u, ln) in SERIES.items()}
-    data["ice_force_zone"] = (("time", "zone", "axis"), np.array(zone_rec, float),
-                              {"units": "N", "long_name": "ice force by hull zone, body axes"})
-    if snaps:
-        data["floe_x"] = (("snapshot_time", "floe"), np.array([s[0] for s in snaps]),
-                          {"units": "m", "long_name": "floe centre x, earth frame"})
-        data["floe_y"] = (("snapshot_time", "floe"), np.array([s[1] for s in snaps]),
-                          {"units": "m", "long_name": "floe centre y, earth frame"})
-        data["floe_orientation"] = (("snapshot_time", "floe"), np.array([s[2] for s in snaps]),
-                                    {"units": "rad", "long_name": "floe yaw"})
-    outline = _waterline(ship)
-    data["hull_outline_x"] = ("hull_point", outline[:, 0],
-                              {"units": "m", "long_name": "waterline outline x, body frame"})
-    data["hull_outline_y"] = ("hull_point", outline[:, 1],
-                              {"units": "m", "long_name": "waterline outline y, body frame"})
-    coords = {"time": ("time", time_s, {"units": "s", "long_name": "simulated time"}),
-              "zone": ("zone", ZONES), "axis": ("axis", ["x", "y", "z"])}
-    if snaps:
-        coords["snapshot_time"] = ("snapshot_time", np.array(snap_t),
-                                   {"units": "s", "long_name": "snapshot time"})
-    ds = xr.Dataset(data, coords=coords)
-    ds.attrs.update(
-        case_config=json.dumps(case, sort_keys=True), case_id=case["id"],
-        mode=case["manoeuvre"]["mode"], time_step_s=float(dem.stepper.dt) if dem is not None else dt_s,
-        ship_step_s=dt_s, rudder_execute_s=float(case["manoeuvre"]["rudder_start_s"]),
-        lpp_m=float(ship.lpp_m), beam_m=float(ship.mmg.beam_m),
-        scale_factor=float(case["ship"]["scale_factor"]),
-        water_density_kg_m3=float(ship.rho_kg_m3),
-        n_floes=int(dem.model.n) if dem is not None else 0)
     return ds
 
 

@@ -50,8 +50,9 @@ class Bodies:
     (`zone_force`: bow, midship and stern, port and starboard, split at +-zone_x_m of its
     local x) and its contact count are summed over steps until `take_mesh_load`.
     `mesh_moving`: each step moves the mesh on with its velocity (its owner sets the pose
-    and velocity every coupling interval); False: it stays where it was put. `revision` counts the changes
-    that allocate new body arrays (a captured graph holds the arrays of its capture).
+    and velocity every coupling interval); False: it stays where it was put. `revision`
+    counts the changes that allocate new body arrays (a captured graph holds the arrays of
+    its capture).
     """
 
     def __init__(self, model, mesh_moving: bool = False, zone_x_m: float = 0.0):
