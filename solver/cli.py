@@ -17,7 +17,7 @@ CASE_HELP = """A case is read either from its own YAML file (CASE) or from a stu
 
 def _case_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("case_file", nargs="?", metavar="CASE",
-                   help="YAML file with one case (keys of $defs/case in workflow/schemas/config.schema.yaml)")
+                   help="YAML file with one case (keys of $defs/case in solver/config/config.schema.yaml)")
     p.add_argument("--study", metavar="STUDY.yaml", help="study config to take the case from")
     p.add_argument("--case", metavar="ID", dest="case_id", help="case id within --study")
     p.add_argument("--realization", type=int, metavar="N",

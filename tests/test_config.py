@@ -1,6 +1,8 @@
 """Study configs: schema errors with full key paths, defaults, merging and sweep expansion."""
 
 import copy
+import tomllib
+from importlib.resources import files
 
 import pytest
 import yaml
@@ -16,6 +18,18 @@ def error_of(config: dict) -> str:
     with pytest.raises(CaseError) as info:
         study_from_config(config)
     return str(info.value)
+
+
+def test_the_schema_is_package_data():
+    """The library carries its schema (declared in pyproject.toml), so `solver` validates
+    configs installed anywhere; the workflow has no copy of its own."""
+    from solver.config.schema import SCHEMA_PATH
+
+    packaged = files("solver.config") / "config.schema.yaml"
+    assert packaged.is_file() and str(packaged) == str(SCHEMA_PATH)
+    pyproject = tomllib.loads((ROOT / "pyproject.toml").read_text())
+    assert "config.schema.yaml" in pyproject["tool"]["setuptools"]["package-data"]["solver.config"]
+    assert not (ROOT / "workflow" / "schemas").exists()
 
 
 def test_paper_config_has_every_reference_case():

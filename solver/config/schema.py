@@ -1,8 +1,8 @@
 """JSON-Schema validation of study and case configs, with one-line errors.
 
-The schema lives in `workflow/schemas/config.schema.yaml` (the single source, also the
-workflow's); `$defs/case` is the schema of one case. Errors name the key's full path and,
-for ranges, types and choices, what is allowed.
+The schema is package data, `config.schema.yaml` beside this module: the single source, which
+the workflow validates against through this module too. `$defs/case` is the schema of one
+case. Errors name the key's full path and, for ranges, types and choices, what is allowed.
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ from jsonschema.exceptions import best_match
 
 from ..errors import CaseError
 
-SCHEMA_PATH = Path(__file__).resolve().parents[2] / "workflow" / "schemas" / "config.schema.yaml"
+SCHEMA_PATH = Path(__file__).resolve().parent / "config.schema.yaml"
 
 
 def load_yaml(path: str | Path) -> dict:
@@ -39,9 +39,6 @@ def load_yaml(path: str | Path) -> dict:
 
 @functools.cache
 def study_schema() -> dict:
-    if not SCHEMA_PATH.exists():
-        raise RuntimeError(f"config schema not found at {SCHEMA_PATH}; "
-                           "install the project in place (pip install -e .)")
     with open(SCHEMA_PATH) as f:
         return yaml.safe_load(f)
 

@@ -1,4 +1,5 @@
-# The study config, validated and expanded into cases (solver.config does the work).
+# The study config, validated against the library's schema (solver/config/config.schema.yaml)
+# and expanded into cases: solver.config does the work.
 import json
 import math
 import re
