@@ -352,9 +352,8 @@ $defs:
         maximum: 1
         default: 0.3
         description: >
-          Coefficient of restitution of normal impacts (sets the contact damping). Not
-          stated by the study and not well measured for model ice; 0.3, a lossy impact,
-          is an assumption of this project, to be varied in a sensitivity check.
+          Coefficient of restitution of normal impacts (1), which sets the contact damping.
+          Not stated by the study; 0.3, a lossy impact, is this project's assumption.
 
   ship:
     type: object
@@ -588,9 +587,7 @@ $defs:
         description: >
           Two time steps: floes in or near a contact take the contact step, free floes
           (water and buoyancy only, checked every long step with a margin no floe can
-          cross) the long step of their heave frequency. It changes nothing where the two
-          steps are alike (V1, S, R) and saves up to 50 times the work where stiff contacts
-          set a short step in a sparse field (E).
+          cross) the long step of their heave frequency. What it saves: docs/performance.md.
       rest_speed_m_s:
         type: number
         exclusiveMinimum: 0
@@ -599,10 +596,7 @@ $defs:
         description: >
           Culling: a floe slower than this (any point of it), in water slower than this,
           touching nothing, near no body and in floating equilibrium, is held still until
-          something moving comes within reach. 1 mm/s is 0.1 % of the approach speed and
-          0.2 % of V1's tow speed; under quadratic drag a floe at that speed would drift a
-          few centimetres over a whole run. The skipped floes are most of the field, so this
-          sets the cost of a run far more than the floe count does.
+          something moving comes within reach. Why 1 mm/s is small enough: docs/validation.md.
       freeze_behind_stern_m:
         type: [number, "null"]
         exclusiveMinimum: 0
@@ -611,11 +605,8 @@ $defs:
         description: >
           Tow mode only: floes the stern has left more than this far behind (along the
           course) are frozen, held where they are and no longer stepped, for the rest of
-          the run; floes ahead of them still meet them as fixed obstacles. A long channel
-          tow then costs the same per second at its end as at its start, instead of
-          stepping the whole wake, whose floes drift back into the ship's track between
-          the walls at a few mm/s for tens of seconds and never come to rest. null: none
-          are frozen. configs/paper.yaml shows that V1's resistance does not feel it.
+          the run; floes ahead of them still meet them as fixed obstacles. null: none are
+          frozen. The check that the resistance does not feel it: docs/validation.md.
       freeze_beyond_hull_m:
         type: [number, "null"]
         exclusiveMinimum: 0
@@ -625,11 +616,8 @@ $defs:
           Any mode: floes farther than this from the hull's waterline rectangle (Lpp by B
           about midship) are frozen, held where they are and no longer stepped; the hull
           coming back within this distance releases them (at rest; a contact or the water
-          wakes them). In a turn through open pack the ship's wake keeps drifting at about
-          1 cm/s and never comes to rest, so without it the floes stepped grow for the whole
-          run (from 1 200 to 3 700 in the R 35 deg turn). Their drift is dropped; the
-          floes near the hull, and so the loads on it, do not feel it (configs/paper.yaml
-          gives the check). null: none are frozen.
+          wakes them). Their drift is dropped. null: none are frozen. The check that the
+          loads on the hull do not feel it: docs/validation.md.
       max_overlap_fraction:
         type: number
         exclusiveMinimum: 0
