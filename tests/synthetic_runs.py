@@ -295,5 +295,5 @@ def write_study(root, study_config: dict, dt: float = 0.1):
                                for p in sw["parameters"]))
     summary = root / "results" / study.name / "summary.nc"
     collect({c: f["metrics"] for c, f in files.items()}, study.cases, swept, summary,
-            summary.with_suffix(".csv"))
+            summary.with_suffix(".csv"), study=study)
     return summary, files, study.cases, swept

@@ -11,9 +11,10 @@ import pandas as pd
 import pytest
 import synthetic_runs as syn
 import xarray as xr
+import yaml
 from conftest import ROOT
 
-from solver.config import load_study
+from solver.config import load_study, study_from_config
 from solver.post import (
     batch_means_sem,
     case_metrics,
@@ -318,6 +319,43 @@ def test_collect_groups_realizations_and_gives_ensemble_statistics(tmp_path):
         assert s.tactical_diameter_m_ci95_low.attrs["units"] == "m"
     table = pd.read_csv(tmp_path / "s.csv", keep_default_na=False, na_values=[""])
     assert list(zip(table.case, table.realization)) == [("R-35", 0), ("R-35", 1), ("R-35", 2), ("V2", 0)]
+
+
+def test_collect_records_what_the_report_shows(tmp_path):
+    """Each case's open-water twin; and given the study, its parts, the FSICR value of each
+    hull, and the study's name, description and config (none of those without it)."""
+    from solver.ship.fsicr import model_scale_resistance_n
+
+    config = yaml.safe_load((ROOT / "configs" / "quick.yaml").read_text())
+    config["sweeps"]["shape"]["description"] = "Floe shape at equal floe area."
+    summary_nc, files, cases, swept = syn.write_study(tmp_path, config)
+    study = study_from_config(config)
+    with xr.open_dataset(summary_nc) as s:
+        assert list(s.group.values) == ["cases", "shape", "modulus", "rudder"]
+        assert list(s.group_description.values) == ["", "Floe shape at equal floe area.", "", ""]
+        assert json.loads(s.group_parameters.values[1]) == ["ice.shape"]
+        assert dict(zip(s.case.values, s.case_group.values)) == {
+            cid: name for name, ids in study.groups.items() for cid in ids}
+        twins = dict(zip(s.case.values, s.open_water_twin.values))
+        assert twins["rudder-35deg"] == "V2" and twins["shape-circle"] == "V2"
+        assert twins["rudder-15deg"] == "" and twins["V1"] == ""
+        v1, v2 = list(s.case.values).index("V1"), list(s.case.values).index("V2")
+        fsicr = model_scale_resistance_n(cases["V1"])
+        assert float(s.fsicr_channel_resistance_N[v1]) == pytest.approx(fsicr.model_scale_n, rel=1e-12)
+        assert float(s.fsicr_channel_resistance_full_scale_N[v1]) == pytest.approx(fsicr.full_scale_n,
+                                                                                 rel=1e-12)
+        assert float(s.fsicr_brash_thickness_full_scale_m[v1]) == pytest.approx(0.049207 * LAM)
+        assert s.fsicr_note.values[v1] == "" and "no ice" in s.fsicr_note.values[v2]
+        assert math.isnan(float(s.fsicr_channel_resistance_N[v2]))
+        for name in ("fsicr_channel_resistance_N", "fsicr_alpha_deg", "fsicr_brash_thickness_full_scale_m"):
+            assert s[name].dims == ("case",) and s[name].attrs["units"] and s[name].attrs["long_name"]
+        assert s.attrs["study"] == "quick" and s.attrs["study_description"] == config["description"]
+        assert json.loads(s.attrs["study_config"]) == study.config
+    bare = collect({c: f["metrics"] for c, f in files.items()}, cases, swept, tmp_path / "bare.nc",
+                   tmp_path / "bare.csv")
+    assert "group" not in bare.sizes and "case_group" not in bare.coords
+    assert "fsicr_channel_resistance_N" not in bare and "study_config" not in bare.attrs
+    assert list(bare.open_water_twin.values) == list(twins.values())
 
 
 def test_matching_open_water_on_the_quick_study():

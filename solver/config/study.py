@@ -30,6 +30,7 @@ class Study:
     name: str
     realizations: int
     cases: dict[str, dict]          # case id -> full, defaults-filled case
+    groups: dict[str, list[str]]    # "cases" (the named cases), then each sweep's name -> its case ids
     config: dict = field(repr=False)  # the study config as written, with defaults
 
 
@@ -117,22 +118,28 @@ def _check_sweep_value(dotted: str, index: int, value, where: str) -> None:
         raise CaseError(f"{where}.{dotted}", err.message) from None
 
 
-def expand(config: dict) -> dict[str, dict]:
-    """All cases of a validated study config, by id, in the order written."""
+def expand(config: dict) -> tuple[dict[str, dict], dict[str, list[str]]]:
+    """All cases of a validated study config, by id, in the order written, and the ids each
+    part of the study made: "cases" for the named cases, then each sweep by its name (the
+    `base` case that a study of neither makes is in no group)."""
     base = config["base"]
     cases: dict[str, dict] = {}
+    groups: dict[str, list[str]] = {}
 
-    def add(case_id: str, overrides: list[dict], where: str, label: str | None = None):
+    def add(case_id: str, overrides: list[dict], where: str, label: str | None = None,
+            group: str | None = None):
         if case_id in cases:
             raise CaseError(where, f"case id {case_id!r} is used twice; case ids must be unique")
         case = merge(base, *overrides, {"id": case_id})
         if label is not None:
             case["reference_case"] = label
         cases[case_id] = complete_case(case, where)
+        if group is not None:
+            groups.setdefault(group, []).append(case_id)
 
     for case_id, override in (config.get("cases") or {}).items():
         _check_override(override, f"cases.{case_id}")
-        add(case_id, [override], f"cases.{case_id}")
+        add(case_id, [override], f"cases.{case_id}", group="cases")
 
     for name, sweep in (config.get("sweeps") or {}).items():
         where = f"sweeps.{name}"
@@ -153,11 +160,11 @@ def expand(config: dict) -> dict[str, dict]:
                 case_id = "-".join([name] + [_spell(v) + _unit(d) for d, v in zip(params, combo)])
             label = _fill(sweep["reference_case"], case, f"{where}.reference_case") \
                 if "reference_case" in sweep else None
-            add(case_id, [overrides, point], f"{where} (case {case_id})", label)
+            add(case_id, [overrides, point], f"{where} (case {case_id})", label, group=name)
 
     if not cases:
         add("base", [], "base")
-    return cases
+    return cases, groups
 
 
 def study_from_config(config: dict) -> Study:
@@ -166,8 +173,9 @@ def study_from_config(config: dict) -> Study:
     validate(config, study_schema())
     # Study-level defaults only; cases get theirs when expanded.
     config.setdefault("realizations", study_schema()["properties"]["realizations"]["default"])
-    return Study(name=config["study"], realizations=config["realizations"],
-                 cases=expand(config), config=config)
+    cases, groups = expand(config)
+    return Study(name=config["study"], realizations=config["realizations"], cases=cases,
+                 groups=groups, config=config)
 
 
 def load_study(path: str | Path) -> Study:

@@ -10,10 +10,25 @@ Layout (summary.nc):
   `case_id` (case, realization) names each member's own id ("" where a realization is
   missing, its metrics NaN, flags -1);
 * every metric of metrics.nc as a variable (case, realization), with its units;
-* coordinates on `case`: `reference_case`, `mode`, `open_water` (1 for ice null), and each
-  swept parameter with dots replaced by `__` (`manoeuvre__rudder_angle_deg`), the case's
-  own value for every case (NaN or "" where the case does not have it, e.g. `ice.shape` of
-  an open-water case);
+* coordinates on `case`: `reference_case`, `mode`, `open_water` (1 for ice null),
+  `open_water_twin` (the id of the open-water run its metrics.nc measured the speed loss
+  against, "" for none), and each swept parameter with dots replaced by `__`
+  (`manoeuvre__rudder_angle_deg`), the case's own value for every case (NaN or "" where the
+  case does not have it, e.g. `ice.shape` of an open-water case);
+* given the study the cases come from (solver.config.Study), what the report shows of it:
+  - its parts, on dimension `group` in study order ("cases" for the named cases, then each
+    sweep by its name; a part that holds no case of the summary is left out), with
+    `group_description` and `group_parameters` (the swept dotted names, as JSON), and on
+    `case` the coordinate `case_group`, the part each case belongs to ("" for none);
+  - the Finnish-Swedish rule's brash-channel resistance of each case's hull
+    (`solver.ship.fsicr.model_scale_resistance_n`: ice class IA, H_M the floe thickness at
+    full scale), on `case`: `fsicr_channel_resistance_N` (Froude-scaled to the model),
+    `fsicr_channel_resistance_full_scale_N` and the inputs it is checked by,
+    `fsicr_alpha_deg`, `fsicr_phi2_deg`, `fsicr_brash_thickness_full_scale_m`; NaN, with
+    the reason in the coordinate `fsicr_note`, where it cannot be had (open water, a mesh
+    hull);
+  - attributes `study` (the name), `study_description` and `study_config` (the config as
+    written, JSON);
 * when there is more than one realization, the ensemble statistics over realizations for
   each float metric: `<metric>_ensemble_mean`, `<metric>_ci95_low`, `<metric>_ci95_high`
   (Student t interval, mean +- t(0.975, n-1) s / sqrt(n) over the n finite values);
@@ -35,9 +50,24 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from ..config import Study
+from ..errors import CaseError
 from ..io import write_netcdf
 from ..provenance import provenance_attrs
+from ..ship.fsicr import model_scale_resistance_n
 from .metrics import FLAGS, METRICS
+
+# summary variable -> (units, long_name) of the FSICR comparison values, each on `case`
+FSICR = {
+    "fsicr_channel_resistance_N": ("N", "FSICR brash-channel resistance R_CH of this hull, "
+                                        "Froude-scaled to the model (R_CH / lambda^3)"),
+    "fsicr_channel_resistance_full_scale_N": ("N", "FSICR brash-channel resistance R_CH of this hull, "
+                                                   "full scale"),
+    "fsicr_alpha_deg": ("deg", "FSICR input alpha: waterline angle at B/4"),
+    "fsicr_phi2_deg": ("deg", "FSICR input phi2: bow rake at B/4"),
+    "fsicr_brash_thickness_full_scale_m": ("m", "FSICR input H_M: brash thickness in mid channel, "
+                                                "full scale"),
+}
 
 
 def t_quantile(p: float, df: int) -> float:
@@ -110,6 +140,55 @@ def group_realizations(case_ids, cases: dict[str, dict]) -> dict[str, dict[int, 
     return {members[min(members)]: dict(sorted(members.items())) for members in groups.values()}
 
 
+def _fsicr_values(case: dict) -> tuple[dict[str, float], str]:
+    """The FSICR variables of one case (see FSICR) and "", or NaNs and why they cannot be had."""
+    try:
+        r = model_scale_resistance_n(case)
+    except CaseError as err:
+        return dict.fromkeys(FSICR, math.nan), str(err)
+    return {"fsicr_channel_resistance_N": r.model_scale_n,
+            "fsicr_channel_resistance_full_scale_N": r.full_scale_n,
+            "fsicr_alpha_deg": r.inputs["alpha_deg"], "fsicr_phi2_deg": r.inputs["phi2_deg"],
+            "fsicr_brash_thickness_full_scale_m": r.inputs["brash_thickness_m"]}, ""
+
+
+def _case_groups(labels: list[str], groups: dict[str, list[str]]) -> dict[str, list[str]]:
+    """The summary's case labels in each part of the study (Study.groups, whose case ids are
+    unique), in study order; a part that holds none is left out."""
+    known = set(labels)
+    held = {name: [cid for cid in ids if cid in known] for name, ids in groups.items()}
+    return {name: ids for name, ids in held.items() if ids}
+
+
+def _study_variables(labels: list[str], first: dict[str, dict], study: Study) -> tuple[dict, dict, dict]:
+    """What the report shows of the study (see the module docstring): coordinates, FSICR
+    variables and attributes. `first`: each label's case (its lowest realization's)."""
+    groups, sweeps = _case_groups(labels, study.groups), study.config.get("sweeps") or {}
+    group_of = {label: name for name, held in groups.items() for label in held}
+    names = list(groups)
+    fsicr = [_fsicr_values(first[lab]) for lab in labels]
+    coords = {
+        "group": ("group", np.array(names, dtype=object),
+                  {"long_name": "part of the study: 'cases' (the named cases) or a sweep's name"}),
+        "group_description": ("group", np.array([sweeps.get(n, {}).get("description", "") for n in names],
+                                                dtype=object),
+                              {"long_name": "the sweep's description"}),
+        "group_parameters": ("group", np.array([json.dumps(list(sweeps.get(n, {}).get("parameters", {})))
+                                                for n in names], dtype=object),
+                             {"long_name": "the sweep's swept parameters (dotted names, JSON list)"}),
+        "case_group": ("case", np.array([group_of.get(label, "") for label in labels], dtype=object),
+                       {"long_name": "the part of the study the case belongs to ('' for none)"}),
+        "fsicr_note": ("case", np.array([note for _, note in fsicr], dtype=object),
+                       {"long_name": "why the FSICR values are NaN ('' where computed)"}),
+    }
+    data = {name: xr.Variable("case", np.array([values[name] for values, _ in fsicr]),
+                              {"units": units, "long_name": long_name})
+            for name, (units, long_name) in FSICR.items()}
+    attrs = {"study": study.name, "study_description": study.config.get("description") or "",
+             "study_config": json.dumps(study.config)}
+    return coords, data, attrs
+
+
 def _param_column(values: list):
     if any(isinstance(v, str) for v in values):
         return np.array(["" if v is None else str(v) for v in values], dtype=object)
@@ -117,8 +196,13 @@ def _param_column(values: list):
 
 
 def collect(metrics_paths: dict[str, str | Path], cases: dict[str, dict], swept: list[str],
-            out_nc: str | Path, out_csv: str | Path) -> xr.Dataset:
-    """Gather metrics.nc files into summary.nc and summary.csv; returns the summary."""
+            out_nc: str | Path, out_csv: str | Path, study: Study | None = None) -> xr.Dataset:
+    """Gather metrics.nc files into summary.nc and summary.csv; returns the summary.
+
+    `study`, the Study the cases come from, adds its parts, the FSICR values of its hulls,
+    and its name, description and config (see the module docstring); cases made by hand
+    come without one.
+    """
     t0 = time.perf_counter()
     ids = [cid for cid in cases if cid in metrics_paths] + \
           [cid for cid in metrics_paths if cid not in cases]
@@ -134,11 +218,14 @@ def collect(metrics_paths: dict[str, str | Path], cases: dict[str, dict], swept:
     arrays = {name: np.full((nc, nr), np.nan) for name in METRICS if name not in FLAGS}
     arrays.update({name: np.full((nc, nr), -1, np.int8) for name in FLAGS})
     member_ids = np.full((nc, nr), "", dtype=object)
+    twins = np.full(nc, "", dtype=object)
     var_attrs: dict[str, dict] = {}
     for i, label in enumerate(labels):
         for real, cid in groups[label].items():
             member_ids[i, ri[real]] = cid
             with xr.open_dataset(metrics_paths[cid]) as m:
+                if cid == label:
+                    twins[i] = str(m.attrs.get("open_water_case_id", ""))
                 for name in METRICS:
                     if name in m:
                         arrays[name][i, ri[real]] = m[name].values
@@ -165,7 +252,14 @@ def collect(metrics_paths: dict[str, str | Path], cases: dict[str, dict], swept:
                  {"long_name": "manoeuvre mode (tow or turn)"}),
         "open_water": ("case", np.array([int(first[lab].get("ice") is None) for lab in labels], np.int8),
                        {"units": "1", "long_name": "1 for open water (ice null)"}),
+        "open_water_twin": ("case", twins, {"long_name": "id of the open-water run the speed loss is "
+                                                         "measured against ('' for none)"}),
     }
+    study_attrs = {}
+    if study is not None:
+        study_coords, study_data, study_attrs = _study_variables(labels, first, study)
+        coords.update(study_coords)
+        data.update(study_data)
     for dotted in swept:
         col = _param_column([_lookup(first[lab], dotted) for lab in labels])
         name = dotted.replace(".", "__")
@@ -189,6 +283,7 @@ def collect(metrics_paths: dict[str, str | Path], cases: dict[str, dict], swept:
     ds.attrs = {"title": "study summary: metrics of every case", "Conventions": "CF-1.10",
                 "swept_parameters": json.dumps(list(swept)),
                 "realizations": json.dumps(reals)}
+    ds.attrs.update(study_attrs)
     ds.attrs.update(provenance_attrs("cpu (numpy)", time.perf_counter() - t0))
 
     write_netcdf(ds, out_nc)

@@ -53,6 +53,7 @@ rule collect:
         csv="results/{study}/summary.csv",
     params:
         swept=SWEPT,
+        study=config,  # the summary carries the study's parts, text and config for the report
     log:
         "results/{study}/logs/collect.log",
     script:

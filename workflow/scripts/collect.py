@@ -1,4 +1,5 @@
-"""Snakemake glue for `collect`: every metrics.nc in, summary.nc and summary.csv out."""
+"""Snakemake glue for `collect`: every metrics.nc and the study config in, summary.nc and
+summary.csv out."""
 
 import contextlib
 from pathlib import Path
@@ -6,10 +7,10 @@ from pathlib import Path
 from solver.config import study_from_config
 from solver.post.collect import collect
 
-study = study_from_config(snakemake.config)
+study = study_from_config(snakemake.params.study)
 paths = {Path(p).parent.name: p for p in snakemake.input}
 with open(snakemake.log[0], "w") as log, contextlib.redirect_stdout(log), \
         contextlib.redirect_stderr(log):
     collect(paths, study.cases, list(snakemake.params.swept), snakemake.output.nc,
-            snakemake.output.csv)
+            snakemake.output.csv, study=study)
     print(f"{snakemake.output.nc}, {snakemake.output.csv}: {len(paths)} cases")
