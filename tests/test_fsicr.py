@@ -183,42 +183,28 @@ def test_v1_value_and_its_errors(paper, capsys):
     assert main(["fsicr", str(ROOT / "configs" / "paper.yaml"), "nope"]) == 2
 
 
-def test_report_row_beside_the_published_v1_values():
+def test_report_row_beside_the_published_v1_values(tmp_path):
     """The report's V1 comparison gains the row "FSICR formula, this hull" with
-    model_scale_resistance_n of the study's V1 case (the value itself, to 1e-12)."""
-    import importlib.util
-
+    model_scale_resistance_n of the study's V1 case (the value itself, to 1e-12), as collect
+    put it in the summary."""
+    import synthetic_runs as syn
+    import xarray as xr
     import yaml
 
-    spec = importlib.util.spec_from_file_location("brash_report_fsicr",
-                                                  ROOT / "workflow" / "report" / "report.py")
-    report = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(report)
+    import solver.report.report as report
+
     config = yaml.safe_load((ROOT / "configs" / "quick.yaml").read_text())
+    summary_nc, _, cases, _ = syn.write_study(tmp_path, config)
+    with xr.open_dataset(summary_nc) as ds:
+        summary = report.Summary(ds.load())
 
-    class OneCase:                       # the Summary methods the rows need
-        labels = ["V1"]
-
-        def members(self, label):
-            return [label]
-
-        def coord(self, label, name, default=""):
-            return "V1"
-
-        def value(self, label, name):
-            return 42.0
-
-        def spread(self, label, name):
-            return math.nan
-
-    from solver.config import study_from_config
-    expected = model_scale_resistance_n(study_from_config(config).cases["V1"]).model_scale_n
-    own = report._fsicr_value(config, OneCase(), "V1")
+    expected = model_scale_resistance_n(cases["V1"]).model_scale_n
+    own = report._fsicr_value(summary, "V1")
     assert own["value"] == pytest.approx(expected, rel=1e-12)
     assert own["label"].startswith("FSICR formula, this hull") and "MN full scale" in own["label"]
-    rows = report._validation(OneCase(), {"comparisons": [
+    rows = report._validation(summary, {"comparisons": [
         {"reference_case": "V1", "metric": "ice_resistance_mean_N", "unit": "N", "quantity": "q",
-         "values": [{"label": "HSVA model test", "value": 42.414, "primary": True}]}]}, config)
+         "values": [{"label": "HSVA model test", "value": 42.414, "primary": True}]}]})
     assert [r["label"] for r in rows][0] == "HSVA model test"
     assert rows[1]["label"] == own["label"] and rows[1]["published"] == f"{expected:.2f} N"
-    assert report._fsicr_value(config, OneCase(), "not-a-case") is None
+    assert report._fsicr_value(summary, "not-a-case") is None

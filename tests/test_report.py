@@ -4,12 +4,13 @@ and loading cleanly in headless Chromium (no console message, every image decode
 
 from __future__ import annotations
 
+import ast
 import base64
-import importlib.util
 import os
 import re
 import shutil
 import subprocess
+import sys
 from html.parser import HTMLParser
 
 import numpy as np
@@ -18,14 +19,11 @@ import synthetic_runs as syn
 import yaml
 from conftest import ROOT
 
+import solver.report.report as report_module
+from solver.report import render_report
+
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
-
-
-def _load_report_module():
-    spec = importlib.util.spec_from_file_location("brash_report", ROOT / "workflow" / "report" / "report.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+PUBLISHED = ROOT / "data" / "reference" / "published.yaml"
 
 
 @pytest.fixture(scope="module")
@@ -34,7 +32,7 @@ def report(tmp_path_factory):
     root = tmp_path_factory.mktemp("report")
     config = yaml.safe_load((ROOT / "configs" / "quick.yaml").read_text())
     summary, files, _, _ = syn.write_study(root, config, dt=0.1)
-    out = _load_report_module().render_report(summary, files, root / "reports" / "quick.html", config)
+    out = render_report(summary, files, root / "reports" / "quick.html", PUBLISHED)
     return out, out.read_text(encoding="utf-8"), files, config
 
 
@@ -103,7 +101,7 @@ def test_report_has_every_section_and_the_published_comparison(report):
 
 
 def test_report_number_formatting():
-    r = _load_report_module()
+    r = report_module
     assert r.fmt(float("nan"), "m") == "—"
     assert r.fmt(1.2627e6, "N") == "1.263 MN"
     assert r.fmt(37.2389, "m", 2) == "37.24"
@@ -112,6 +110,84 @@ def test_report_number_formatting():
     assert r.fmt_uncertain(42.50636, 0.52752, "N", 2) == "42.51 ± 0.53"
     assert r.fmt_uncertain(19.8356, 0.0101, "N", 2) == "19.836 ± 0.010"
     assert r.fmt_pct(-0.123) == "-0.1 %"
+
+
+# ---------------------------------------------------------------- the report only formats
+# The packages whose work is done before the summary: physics, and the study config.
+UPSTREAM = ("solver.ship", "solver.dem", "solver.ice", "solver.flow", "solver.simulate",
+            "solver.config")
+
+
+def _imported_modules(path, package: str) -> set[str]:
+    """Every module a file imports (relative imports resolved against `package`), and for
+    `from X import Y` also X.Y, since Y may be a module."""
+    names = set()
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.Import):
+            names.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            base = package.rsplit(".", node.level - 1)[0] if node.level else ""
+            module = ".".join(part for part in (base, node.module) if part)
+            names.add(module)
+            names.update(f"{module}.{alias.name}" for alias in node.names)
+    return names
+
+
+def test_report_imports_no_physics_and_not_the_config():
+    files = sorted((ROOT / "solver" / "report").glob("*.py"))
+    assert {f.name for f in files} >= {"__init__.py", "report.py", "figures.py"}
+    for path in files:
+        bad = sorted(name for name in _imported_modules(path, "solver.report")
+                     if any(name == up or name.startswith(f"{up}.") for up in UPSTREAM))
+        assert not bad, f"{path.name} imports {bad}"
+
+
+def test_report_renders_from_the_summary_and_case_files_alone(report, tmp_path):
+    """No study config goes in: the study's name, description and parts come from summary.nc
+    (an edit there shows), and a fresh interpreter renders without loading any upstream
+    package."""
+    import inspect
+    import json
+
+    import xarray as xr
+
+    assert list(inspect.signature(render_report).parameters) == [
+        "summary_nc", "case_files", "out_html", "published_yaml"]
+    path, _, files, _ = report
+    summary = xr.load_dataset(path.parent.parent / "results" / "quick" / "summary.nc")
+    summary.attrs["study_description"] = "Known only to this summary."
+    summary.to_netcdf(tmp_path / "summary.nc")
+    script = (
+        "import json, sys\n"
+        "from solver.report import render_report\n"
+        f"files = json.loads({json.dumps(json.dumps(files, default=str))})\n"
+        f"render_report({str(tmp_path / 'summary.nc')!r}, files, {str(tmp_path / 'r.html')!r}, "
+        f"{str(PUBLISHED)!r})\n"
+        f"print(json.dumps(sorted(m for m in sys.modules if m.startswith({UPSTREAM!r}))))\n")
+    proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                          cwd=tmp_path, timeout=600)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert json.loads(proc.stdout.splitlines()[-1]) == []
+    text = (tmp_path / "r.html").read_text(encoding="utf-8")
+    assert "Known only to this summary." in text and "Study <code>quick</code>" in text
+    for title in ("Named cases", "Sweep: shape", "Sweep: modulus", "Sweep: rudder"):
+        assert f"<h2>{title}</h2>" in text, title
+
+
+def test_report_files_are_package_data():
+    """Every template, stylesheet and text of solver/report is declared package data, so the
+    report renders from an installed `solver`."""
+    import fnmatch
+    import tomllib
+
+    declared = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"][
+        "package-data"]["solver.report"]
+    here = ROOT / "solver" / "report"
+    data = [p.relative_to(here).as_posix() for p in here.rglob("*")
+            if p.is_file() and p.suffix not in (".py", ".pyc")]
+    assert {"templates/report.html.j2", "style.css", "model_limits.html"} <= set(data)
+    for name in data:
+        assert any(fnmatch.fnmatch(name, pattern) for pattern in declared), name
 
 
 # ---------------------------------------------------------------- headless Chromium

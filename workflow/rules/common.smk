@@ -2,6 +2,7 @@
 # and expanded into cases: solver.config does the work.
 import json
 import math
+import os
 import re
 import shutil
 import sys
@@ -64,6 +65,11 @@ def openwater_run(wildcards):
 
     twin = matching_open_water(wildcards.case, CASES)
     return {"openwater": f"{case_dir(twin)}/run.nc"} if twin and twin != wildcards.case else {}
+
+
+# The reference study's figures, which the report compares with: part of the workflow's
+# source, so found beside the Snakefile whatever the working directory.
+PUBLISHED_FIGURES = os.path.join(workflow.basedir, "data", "reference", "published.yaml")
 
 
 SWEPT = sorted({p for sweep in (config.get("sweeps") or {}).values()

@@ -67,6 +67,7 @@ rule report:
         runs=expand("results/{{study}}/{case}/run.nc", case=CASES),
         ice=expand("results/{{study}}/{case}/ice.nc", case=CASES),
         metrics=expand("results/{{study}}/{case}/metrics.nc", case=CASES),
+        published=PUBLISHED_FIGURES,
     output:
         "reports/{study}.html",
     log:

@@ -1,15 +1,15 @@
 """The study report: one self-contained HTML file (figures as base64 PNG, inline CSS, no
-external URL), from summary.nc, the per-case files and the study config.
+external URL), from summary.nc, the per-case files and the published figures.
 
-    render_report(summary_nc, case_files, out_html, study_config)
+    render_report(summary_nc, case_files, out_html, published_yaml)
 
 `case_files`: case id -> {"run": run.nc, "ice": ice.nc or None, "metrics": metrics.nc}, for
-every case id of the summary (each realization's own id). Cases are grouped as the study
-config groups them: its named `cases:` first, then each of its `sweeps:`.
-
-Importable both as a package module and from its path (the workflow's script may load it
-with importlib or put this folder on sys.path); it finds its templates, CSS, draft text
-and `data/reference/published.yaml` relative to this file.
+every case id of the summary (each realization's own id); `published_yaml`: the reference
+study's figures (data/reference/published.yaml). It only formats: what it shows of the
+study (its name, description, parts and config, each case's open-water twin, the FSICR
+value) is what `solver.post.collect` put in summary.nc; the case files give the figures
+and the provenance of each run. Its templates, CSS and draft text are package data beside
+this module.
 """
 
 from __future__ import annotations
@@ -17,7 +17,6 @@ from __future__ import annotations
 import base64
 import datetime as _dt
 import html
-import importlib.util
 import json
 import math
 import os
@@ -31,19 +30,11 @@ import xarray as xr
 import yaml
 from markupsafe import Markup
 
+from ..provenance import git_revision, versions
+from . import figures
+
 HERE = Path(__file__).resolve().parent
-REPO = HERE.parents[1]
-REFERENCE = REPO / "data" / "reference" / "published.yaml"
-
-
-def _sibling(name):
-    spec = importlib.util.spec_from_file_location(f"_brash_report_{name}", HERE / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-figures = _sibling("figures")
+NAMED_CASES = "The study's single cases (validation: V1 channel tow, V2 open-water turn)."
 
 # (metrics.nc name, label, unit, decimals) of the per-sweep tables, in order.
 TABLE = [
@@ -114,50 +105,6 @@ def fmt_pct(value) -> str:
     return "—" if not math.isfinite(value) else f"{value:+.1f} %"
 
 
-# ---------------------------------------------------------------- grouping
-def sweep_groups(study_config: dict, labels: list[str]) -> list[dict]:
-    """The report's sections: {"name", "title", "description", "parameters", "cases"} for the
-    named cases and each sweep, with the summary's case labels they hold (in study order)."""
-    sets = []
-    named = list((study_config.get("cases") or {}).keys())
-    if named:
-        sets.append({"name": "cases", "title": "Named cases",
-                     "description": "The study's single cases (validation: V1 channel tow, V2 open-water "
-                                    "turn).",
-                     "parameters": [], "ids": named})
-    for name, sweep in (study_config.get("sweeps") or {}).items():
-        sets.append({"name": name, "title": f"Sweep: {name}",
-                     "description": sweep.get("description", ""),
-                     "parameters": list(sweep.get("parameters", {})),
-                     "ids": _sweep_ids(study_config, name, sweep)})
-    taken, groups = set(), []
-    for s in sets:
-        if s["ids"] is None:   # the sweep did not expand standalone: its default id prefix
-            cases = [label for label in labels if label not in taken and label.startswith(f"{s['name']}-")]
-        else:
-            cases = [label for label in s["ids"] if label in labels and label not in taken]
-        taken.update(cases)
-        if cases:
-            groups.append({**{k: v for k, v in s.items() if k != "ids"}, "cases": cases})
-    rest = [label for label in labels if label not in taken]
-    if rest:
-        groups.append({"name": "other", "title": "Other cases", "description": "",
-                       "parameters": [], "cases": rest})
-    return groups
-
-
-def _sweep_ids(study_config, name, sweep) -> list[str] | None:
-    """The case ids the sweep expands to, by the config package itself (so they match the
-    workflow's); None if the sweep does not validate on its own."""
-    try:
-        from solver.config import study_from_config
-        one = {"study": study_config.get("study", "report"), "base": study_config["base"],
-               "sweeps": {name: sweep}}
-        return list(study_from_config(one).cases)
-    except Exception:  # noqa: BLE001 - fall back to the id prefix
-        return None
-
-
 # ---------------------------------------------------------------- data
 def _load(path):
     if path is None or not Path(path).exists():
@@ -206,6 +153,25 @@ class Summary:
             return default
         return self.ds[name].values[self.index(label)]
 
+    def groups(self) -> list[dict]:
+        """The report's sections, {"name", "title", "description", "parameters", "cases"}: the
+        study's parts as collect recorded them (the named cases, then each sweep, with the
+        case labels each holds), then any case in none of them (all, for a summary collected
+        without its study)."""
+        ds, out = self.ds, []
+        names = [str(name) for name in ds["group"].values] if "group" in ds.coords else []
+        for k, name in enumerate(names):
+            named = name == "cases"
+            out.append({"name": name, "title": "Named cases" if named else f"Sweep: {name}",
+                        "description": NAMED_CASES if named else str(ds["group_description"].values[k]),
+                        "parameters": json.loads(ds["group_parameters"].values[k]),
+                        "cases": [label for label in self.labels if self.coord(label, "case_group") == name]})
+        rest = [label for label in self.labels if not self.coord(label, "case_group")]
+        if rest:
+            out.append({"name": "other", "title": "Other cases", "description": "",
+                        "parameters": [], "cases": rest})
+        return out
+
 
 def _cell(summary: Summary, label: str, name: str, unit: str, sem: float | None = None) -> str:
     """The value (ensemble mean) ± the 95 % interval's half-width over realizations, or ±
@@ -242,31 +208,22 @@ def _overview(summary: Summary, group_of: dict[str, str]) -> dict:
     return {"headers": headers, "rows": rows}
 
 
-def _fsicr_value(study_config: dict | None, summary: Summary, label: str) -> dict | None:
-    """This project's own FSICR R_CH (solver.ship.fsicr) for the V1 case's ship, as a
-    comparison value beside the published ones; None where the case cannot be had."""
-    from solver.errors import CaseError
-    from solver.ship.fsicr import model_scale_resistance_n
-    try:
-        from solver.config import study_from_config
-        cases = study_from_config(study_config).cases if study_config else {}
-    except CaseError:
+def _fsicr_value(summary: Summary, label: str) -> dict | None:
+    """This project's own FSICR R_CH for the case's ship, as collect put it in the summary,
+    as a comparison value beside the published ones; None where the summary has none."""
+    if label not in summary.labels or "fsicr_channel_resistance_N" not in summary.ds:
         return None
-    case = next((cases[c] for c in [label, *summary.members(label)] if c in cases), None)
-    if case is None:
-        return None
-    try:
-        r = model_scale_resistance_n(case)
-    except CaseError as err:
-        return {"label": f"FSICR formula, this hull: not computed ({err})", "value": math.nan}
-    i = r.inputs
-    return {"label": f"FSICR formula, this hull ({fmt(r.full_scale_n, 'N')} full scale; "
-                     f"alpha {i['alpha_deg']:.0f} deg, phi2 {i['phi2_deg']:.0f} deg, "
-                     f"H_M {i['brash_thickness_m']:.3f} m; docs/fsicr.md)",
-            "value": r.model_scale_n, "decimals": 2}
+    note = str(summary.coord(label, "fsicr_note"))
+    if note:
+        return {"label": f"FSICR formula, this hull: not computed ({note})", "value": math.nan}
+    full, alpha, phi2, h_m = (summary.value(label, f"fsicr_{name}") for name in (
+        "channel_resistance_full_scale_N", "alpha_deg", "phi2_deg", "brash_thickness_full_scale_m"))
+    return {"label": f"FSICR formula, this hull ({fmt(full, 'N')} full scale; alpha {alpha:.0f} deg, "
+                     f"phi2 {phi2:.0f} deg, H_M {h_m:.3f} m; docs/fsicr.md)",
+            "value": summary.value(label, "fsicr_channel_resistance_N"), "decimals": 2}
 
 
-def _validation(summary: Summary, reference: dict, study_config: dict | None = None) -> list[dict]:
+def _validation(summary: Summary, reference: dict) -> list[dict]:
     rows = []
     refs = {str(summary.coord(label, "reference_case")): label for label in summary.labels}
     for comp in reference.get("comparisons", []):
@@ -282,7 +239,7 @@ def _validation(summary: Summary, reference: dict, study_config: dict | None = N
             model = f"{_cell(summary, label, comp['metric'], unit, sem)} {unit}"
             case = label if label == comp["reference_case"] else f"{label} ({comp['reference_case']})"
             if comp["reference_case"] == "V1" and comp["metric"] == "ice_resistance_mean_N":
-                own = _fsicr_value(study_config, summary, label)
+                own = _fsicr_value(summary, label)
                 values += [own] if own else []
         for k, pub in enumerate(values):
             err = 100.0 * (value - pub["value"]) / pub["value"] if math.isfinite(value) else math.nan
@@ -300,18 +257,10 @@ def _decimals_of(value: float) -> int:
     return len(text.split(".")[1]) if "." in text and "e" not in text else 0
 
 
-def _metrics_attrs(case_files, cid) -> dict:
-    path = (case_files.get(cid) or {}).get("metrics")
-    if not path or not Path(path).exists():
-        return {}
-    with xr.open_dataset(path) as ds:
-        return dict(ds.attrs)
-
-
-def _group_table(summary: Summary, labels: list[str], case_files) -> tuple[dict, list[str]]:
+def _group_table(summary: Summary, labels: list[str]) -> tuple[dict, list[str]]:
     twins, no_twin = {}, []
     for label in labels:
-        ow = str(_metrics_attrs(case_files, label).get("open_water_case_id", ""))
+        ow = str(summary.coord(label, "open_water_twin"))
         if ow and ow != label and ow in summary.labels:
             twins[label] = ow
         elif not int(summary.coord(label, "open_water", 0)):
@@ -342,7 +291,7 @@ def _data_uri(png: bytes) -> str:
     return "data:image/png;base64," + base64.b64encode(png).decode("ascii")
 
 
-def _group_figures(group, summary: Summary, case_files, runs_cache, ice_cache) -> list[dict]:
+def _group_figures(group, summary: Summary, runs_cache, ice_cache) -> list[dict]:
     labels = group["cases"]
     runs = {label: [runs_cache[m] for m in summary.members(label) if runs_cache.get(m) is not None]
             for label in labels}
@@ -381,8 +330,7 @@ def _group_figures(group, summary: Summary, case_files, runs_cache, ice_cache) -
     return figs
 
 
-def _provenance(summary: Summary, runs_cache, study_config) -> dict:
-    from solver.provenance import git_revision, versions
+def _provenance(summary: Summary, runs_cache) -> dict:
     rows, total, run_versions = [], 0.0, {}
     for label in summary.labels:
         for cid in summary.members(label):
@@ -410,7 +358,8 @@ def _provenance(summary: Summary, runs_cache, study_config) -> dict:
     mixed = [n for n, v in run_versions.items() if len(v) > 1]
     note = ("All runs used the same package versions." if not mixed else
             "Runs used different versions of: " + ", ".join(sorted(mixed)) + ".")
-    text = yaml.safe_dump(study_config, sort_keys=False, allow_unicode=True)
+    config = json.loads(summary.ds.attrs.get("study_config", "{}"))
+    text = yaml.safe_dump(config, sort_keys=False, allow_unicode=True)
     return {"runs": rows, "total_wall": fmt(total, decimals=1) if rows else "",
             "versions": vrows, "versions_note": note, "report_git": git_revision(),
             "report_host": platform.node(), "config_yaml": text,
@@ -431,23 +380,23 @@ def _anchor(text: str) -> str:
 
 
 # ---------------------------------------------------------------- entry point
-def render_report(summary_nc, case_files: dict[str, dict], out_html, study_config: dict) -> Path:
+def render_report(summary_nc, case_files: dict[str, dict], out_html, published_yaml) -> Path:
     """Write the study report to `out_html` (atomically) and return its path."""
     out_html = Path(out_html)
     with xr.open_dataset(summary_nc) as ds:
         summary = Summary(ds.load())
     runs_cache = {cid: _load(f.get("run")) for cid, f in case_files.items()}
     ice_cache = {cid: _load(f.get("ice")) for cid, f in case_files.items()}
-    reference = yaml.safe_load(REFERENCE.read_text())
+    reference = yaml.safe_load(Path(published_yaml).read_text())
 
-    groups = sweep_groups(study_config, summary.labels)
+    groups = summary.groups()
     group_of = {label: g["title"].replace("Sweep: ", "") for g in groups for label in g["cases"]}
     sections = []
     for g in groups:
-        table, no_twin = _group_table(summary, g["cases"], case_files)
+        table, no_twin = _group_table(summary, g["cases"])
         anchor = f"group-{_anchor(g['name'])}"
         sections.append({**g, "anchor": anchor, "table": table, "no_twin": no_twin,
-                         "figures": _group_figures(g, summary, case_files, runs_cache, ice_cache)})
+                         "figures": _group_figures(g, summary, runs_cache, ice_cache)})
 
     toc = [{"anchor": "overview", "title": "Overview", "children": []},
            {"anchor": "validation", "title": "Comparison with the published study", "children": []}]
@@ -473,19 +422,20 @@ def render_report(summary_nc, case_files: dict[str, dict], out_html, study_confi
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(HERE / "templates"),
                              autoescape=jinja2.select_autoescape(["html", "j2"]),
                              trim_blocks=True, lstrip_blocks=True)
+    study = summary.ds.attrs.get("study", "")
     page = env.get_template("report.html.j2").render(
-        title=f"Turning through brash ice — study “{study_config.get('study', '')}”",
-        study=study_config.get("study", ""),
-        description=(study_config.get("description") or "").strip(),
+        title=f"Turning through brash ice — study “{study}”",
+        study=study,
+        description=summary.ds.attrs.get("study_description", "").strip(),
         generated_utc=_dt.datetime.now(_dt.UTC).strftime("%Y-%m-%d %H:%M UTC"),
         n_cases=len(summary.labels), n_realizations=summary.ds.sizes.get("realization", 1),
         scale_factor=scale, css=(HERE / "style.css").read_text(), toc=toc,
-        overview=_overview(summary, group_of), validation=_validation(summary, reference, study_config),
+        overview=_overview(summary, group_of), validation=_validation(summary, reference),
         reference={"source_title": " ".join(reference["source"]["title"].split()),
                    "source_method": reference["source"].get("method", ""),
                    "transcribed_from": reference["source"].get("transcribed_from", "")},
         groups=sections, model_limits=Markup(_model_limits()),
-        provenance=_provenance(summary, runs_cache, study_config), files=files,
+        provenance=_provenance(summary, runs_cache), files=files,
         summary_link=_rel(summary_nc, base))
     out_html.parent.mkdir(parents=True, exist_ok=True)
     tmp = out_html.with_name(f".{out_html.name}.tmp-{os.getpid()}")
