@@ -190,6 +190,13 @@ def test_report_files_are_package_data():
         assert any(fnmatch.fnmatch(name, pattern) for pattern in declared), name
 
 
+def test_model_limits_say_one_thing_about_roll():
+    """solver/ship holds roll level (GM_T about -0.008 m); heave and pitch are hydrostatic."""
+    text = (ROOT / "solver" / "report" / "model_limits.html").read_text(encoding="utf-8")
+    assert "roll is held level" in text and "Heave and pitch ride on hydrostatic springs" in text
+    assert "roll and pitch follow" not in text and "restrained" not in text
+
+
 # ---------------------------------------------------------------- headless Chromium
 @pytest.fixture(scope="session")
 def chromium():
