@@ -1,6 +1,8 @@
-# The study config, validated and expanded into cases (solver.config does the work).
+# The study config, validated against the library's schema (solver/config/config.schema.yaml)
+# and expanded into cases: solver.config does the work.
 import json
 import math
+import os
 import re
 import shutil
 import sys
@@ -63,6 +65,11 @@ def openwater_run(wildcards):
 
     twin = matching_open_water(wildcards.case, CASES)
     return {"openwater": f"{case_dir(twin)}/run.nc"} if twin and twin != wildcards.case else {}
+
+
+# The reference study's figures, which the report compares with: part of the workflow's
+# source, so found beside the Snakefile whatever the working directory.
+PUBLISHED_FIGURES = os.path.join(workflow.basedir, "data", "reference", "published.yaml")
 
 
 SWEPT = sorted({p for sweep in (config.get("sweeps") or {}).values()

@@ -53,6 +53,7 @@ rule collect:
         csv="results/{study}/summary.csv",
     params:
         swept=SWEPT,
+        study=config,  # the summary carries the study's parts, text and config for the report
     log:
         "results/{study}/logs/collect.log",
     script:
@@ -66,6 +67,7 @@ rule report:
         runs=expand("results/{{study}}/{case}/run.nc", case=CASES),
         ice=expand("results/{{study}}/{case}/ice.nc", case=CASES),
         metrics=expand("results/{{study}}/{case}/metrics.nc", case=CASES),
+        published=PUBLISHED_FIGURES,
     output:
         "reports/{study}.html",
     log:
