@@ -18,7 +18,7 @@ import warp as wp
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from dem_throughput import lattice_dem  # noqa: E402
 
-from solver.dem import kernels  # noqa: E402
+from solver.dem.constants import DETERMINISTIC  # noqa: E402
 
 wp.config.quiet = True
 
@@ -48,7 +48,7 @@ def main() -> None:
         dem.run(200)
         wp.synchronize()
         t_run = (time.perf_counter() - start) / 200
-        print(f"n={n} deterministic={kernels._DETERMINISTIC} grid build {t_grid * 1e3:.3f} ms, "
+        print(f"n={n} deterministic={DETERMINISTIC} grid build {t_grid * 1e3:.3f} ms, "
               f"step {t_step * 1e3:.3f} ms, graph step {t_run * 1e3:.3f} ms = {n / t_run:.3e} "
               f"floe-steps/s (grid outside graph: {dem._grid_outside_graph})", flush=True)
 

@@ -9,20 +9,17 @@ import numpy as np
 import warp as wp
 
 from . import calibration
+from .body_contact import Reactions, body_arrays
+from .constants import MAX_NEIGHBOURS, SAMPLES
+from .contact_law import ContactLaw
+from .culling import check_sleep, classify_rates
+from .energy import eval_floe_energy
 from .far_field import apply_frozen, freeze_far_field
+from .floe_arrays import ContactHistory, Floes, Loads, Selection, struct_from
+from .forces import eval_floe_forces
 from .geometry import MAX_SIDES
-from .kernels import (
-    MAX_NEIGHBOURS,
-    SAMPLES,
-    ContactLaw,
-    Water,
-    advance_mesh,
-    classify,
-    floe_energy,
-    floe_forces,
-    integrate,
-    sleep,
-)
+from .integrate import advance_mesh_body, integrate_floes
+from .water import Water
 
 # Culling thresholds: a floe is at rest below this speed (m/s) and in equilibrium when its
 # net force is below this fraction of its weight.
@@ -509,34 +506,22 @@ class FloeDEM:
         integration (over `id_list`, its length first, with use_ids)."""
         old, new = self._hist[parity], self._hist[1 - parity]
         dt, m = self.dt, self.coarse_ratio
-        has_mesh = 1 if self.mesh is not None else 0
-        mesh_id = self.mesh.id if has_mesh else wp.uint64(0)
-        fine_flag = 1 if fine_only else 0
-        wp.launch(floe_forces, dim=dim, device=self.device, inputs=[
-            self.x, self.q, self.v, self.w, self.mass, self.n_sides, self.radius,
-            self.thickness, self.area, self.water_velocity, self.external_force, self.awake,
-            self.fine, fine_flag, self._computed, id_list, use_ids, self.grid.id,
-            query_radius, self._law, self._water_struct(),
-            wp.float64(dt), old["nb_id"], old["nb_xi"], old["nb_up"], old["nb_d0"],
-            new["nb_id"], new["nb_xi"], new["nb_up"], new["nb_d0"],
-            len(self.planes), self._plane_point, self._plane_normal, self._plane_velocity,
-            has_mesh, mesh_id, self.mesh_motion, self.mesh_orientation,
-            self.mesh_box, self._feature_grid.id, self._feature_points,
-            old["bs_body"], old["bs_xi"], new["bs_body"], new["bs_xi"], old["ft_xi"],
-            new["ft_xi"], self.force, self.torque, self.elastic_energy,
-            self.body_power, self.max_depth, self.n_contacts, self.body_force, self.body_torque,
-            self.loss_force, self.loss_torque, self.loss_body,
-            wp.float64(self.zone_x), self.zone_force, self.mesh_contacts])
-        if has_mesh:
-            wp.launch(advance_mesh, dim=1, device=self.device, inputs=[
-                self.mesh_motion, self.mesh_orientation, self.body_force, self.body_torque,
-                len(self.planes), self.mesh_wrench_sum,
-                wp.float64(dt if self.mesh_moving else 0.0)])
-        wp.launch(integrate, dim=dim, device=self.device, inputs=[
-            self.x, self.q, self.v, self.w, self.x32, self.mass, self.inertia, self.fixed,
-            self.awake, self.fine, fine_flag, wp.float64(m), id_list, use_ids, self.force,
-            self.torque, wp.float64(dt), self.loss_force, self.loss_torque, self.loss_body,
-            self.dissipation_step])
+        floes, loads, reactions = (struct_from(Floes, self), struct_from(Loads, self),
+                                   struct_from(Reactions, self))
+        bodies = body_arrays(len(self.planes), self._plane_point, self._plane_normal, self._plane_velocity,
+                             self.mesh, self.mesh_motion, self.mesh_orientation, self.mesh_box,
+                             self._feature_grid, self._feature_points)
+        selection = struct_from(Selection, self, fine_only=1 if fine_only else 0, ids=id_list,
+                                use_ids=use_ids)
+        eval_floe_forces(self.device, dim, floes, self.water_velocity, self.external_force, selection,
+                         self._computed, self.grid, query_radius, self._law, self._water_struct(), dt,
+                         struct_from(ContactHistory, old), struct_from(ContactHistory, new), bodies, loads,
+                         reactions)
+        if self.mesh is not None:
+            advance_mesh_body(self.device, bodies, reactions, self.mesh_wrench_sum,
+                              dt if self.mesh_moving else 0.0)
+        integrate_floes(self.device, dim, floes, self.x32, self.fixed, selection, m, loads, dt,
+                        self.dissipation_step)
 
     def _capture(self, graph_steps: int) -> None:
         """Record `graph_steps` steps in a CUDA graph. Where the hash grid's rebuild cannot be
@@ -593,13 +578,12 @@ class FloeDEM:
             self.grid.build(self.x32, float(2.0 * self.radius_max))
         if m > 1 and not fine_only:
             margin = 2.0 * CULL_SPEED_LIMIT_M_S * dt * m  # both sides moving, one long step
-            wp.launch(classify, dim=self.n, device=self.device, inputs=[
-                self.x, self.radius, self.thickness, self.n_contacts, self.grid.id,
-                float(2.0 * self.radius_max + margin + self._query_margin), wp.float64(margin),
-                len(self.planes), self._plane_point, self._plane_normal, self._plane_velocity,
-                1 if self.mesh is not None else 0, self.mesh_motion, self.mesh_orientation,
-                self.mesh_box, self.mesh.id if self.mesh is not None else wp.uint64(0), self.awake,
-                self.fine])
+            classify_rates(self.device, self.n, struct_from(Floes, self), struct_from(Loads, self), self.grid,
+                           float(2.0 * self.radius_max + margin + self._query_margin), margin,
+                           body_arrays(len(self.planes), self._plane_point, self._plane_normal,
+                                       self._plane_velocity, self.mesh, self.mesh_motion,
+                                       self.mesh_orientation, self.mesh_box, self._feature_grid,
+                                       self._feature_points), self.awake, self.fine)
         self.body_force.zero_()
         self.body_torque.zero_()
         self._step_launches(self.steps % 2, fine_only, self.n, self._no_ids, 0,
@@ -625,15 +609,13 @@ class FloeDEM:
     def _update_sleep(self):
         wp.copy(self._awake_old, self.awake)
         margin = self.cull_margin_m()
-        wp.launch(sleep, dim=self.n, device=self.device, inputs=[
-            self.x, self.v, self.w, self.radius, self.thickness, self.mass, self.force,
-            self.torque, self.n_contacts, self.water_velocity, self._awake_old, self.frozen,
-            self.grid.id,
-            float(2.0 * self.radius_max + margin), wp.float64(margin),
-            wp.float64(self.rest_speed_m_s), wp.float64(self.rest_force_fraction), wp.float64(GRAVITY),
-            len(self.planes), self._plane_point, self._plane_normal, self._plane_velocity,
-            1 if self.mesh is not None else 0, self.mesh_motion, self.mesh_orientation,
-            self.mesh_box, self.awake])
+        check_sleep(self.device, self.n, struct_from(Floes, self), struct_from(Loads, self),
+                    self.water_velocity, self._awake_old, self.frozen, self.grid,
+                    float(2.0 * self.radius_max + margin), margin, self.rest_speed_m_s,
+                    self.rest_force_fraction, GRAVITY,
+                    body_arrays(len(self.planes), self._plane_point, self._plane_normal,
+                                self._plane_velocity, self.mesh, self.mesh_motion, self.mesh_orientation,
+                                self.mesh_box, self._feature_grid, self._feature_points), self.awake)
 
     def _water_struct(self) -> Water:
         s = Water()
@@ -646,9 +628,8 @@ class FloeDEM:
 
     # ---- read-out
     def energies(self) -> dict[str, float]:
-        wp.launch(floe_energy, dim=self.n, device=self.device, inputs=[
-            self.x, self.q, self.v, self.w, self.mass, self.inertia, self.n_sides, self.radius,
-            self.thickness, self.area, self._water_struct(), self.kinetic, self.potential])
+        eval_floe_energy(self.device, self.n, struct_from(Floes, self), self._water_struct(), self.kinetic,
+                         self.potential)
         return {"kinetic_j": float(self.kinetic.numpy().sum()),
                 "potential_j": float(self.potential.numpy().sum()),
                 "elastic_j": float(self.elastic_energy.numpy().sum()),

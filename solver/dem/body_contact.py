@@ -1,0 +1,325 @@
+"""Floes against rigid bodies: walls (half-spaces) and one triangle mesh (the hull), whose
+reactions are summed by hull zone.
+
+A floe meets a body at its outline points, the vertices (or ring points) of its top and
+bottom faces, each at its deepest penetration into any body; and, where the mesh is near,
+at the sharp edges of the mesh (a stem) sampled as feature points, which the outline
+points miss. The floe's load is gathered by its own thread; the bodies' reactions are
+summed with atomics, repeatable in the kernel module's deterministic mode.
+"""
+
+import warp as wp
+
+from .constants import F0, F1, HALF, MESH_SLACK_M, QUARTER, SAMPLES
+from .contact_law import ContactLaw, contact_spring
+from .floe_arrays import ContactHistory, Floe, Load, struct_from
+from .geometry import face_points, local_outline_point
+
+
+@wp.struct
+class Bodies:
+    """The walls (bodies 0 .. n_planes - 1) and at most one mesh (body n_planes)."""
+
+    n_planes: int
+    plane_point: wp.array(dtype=wp.vec3d)     # a point of each wall, m
+    plane_normal: wp.array(dtype=wp.vec3d)    # its unit normal, into the water side
+    plane_velocity: wp.array(dtype=wp.vec3d)  # m/s
+    has_mesh: int
+    mesh: wp.uint64                           # the wp.Mesh, in its body frame (m)
+    # position (m), velocity (m/s), angular velocity (rad/s), world frame; orientation (x, y,
+    # z, w): device arrays, so a captured graph sees the pose written between launches
+    mesh_motion: wp.array(dtype=wp.vec3d)
+    mesh_orientation: wp.array(dtype=wp.quatd)
+    mesh_box: wp.array(dtype=wp.vec3d)        # its bounding box (low, high corner), body frame, m
+    feature_grid: wp.uint64                   # hash grid over the feature points
+    feature_points: wp.array(dtype=wp.vec3)   # points along the mesh's sharp edges, body frame, m
+
+
+def body_arrays(n_planes: int, plane_point, plane_normal, plane_velocity, mesh, mesh_motion,
+                mesh_orientation, mesh_box, feature_grid, feature_points) -> Bodies:
+    """`Bodies` of the first n_planes walls of the plane arrays and of `mesh` (a wp.Mesh, or
+    None), with the hash grid (a wp.HashGrid) over its feature points."""
+    return struct_from(Bodies, None, n_planes=n_planes, plane_point=plane_point,
+                       plane_normal=plane_normal, plane_velocity=plane_velocity,
+                       has_mesh=0 if mesh is None else 1, mesh=0 if mesh is None else mesh.id,
+                       mesh_motion=mesh_motion, mesh_orientation=mesh_orientation, mesh_box=mesh_box,
+                       feature_grid=feature_grid.id, feature_points=feature_points)
+
+
+@wp.struct
+class Reactions:
+    """The floes' loads on the bodies, summed over a step (the mesh's zones and contacts over
+    the steps until their owner clears them)."""
+
+    body_force: wp.array(dtype=wp.vec3d)      # on each body, N
+    body_torque: wp.array(dtype=wp.vec3d)     # about its point (a wall's, the mesh's origin), N m
+    zone_x: wp.float64                        # the zones split the mesh's local x at +-zone_x, m
+    zone_force: wp.array(dtype=wp.vec3d)      # on the mesh by hull zone (see `hull_zone`), N
+    mesh_contacts: wp.array(dtype=wp.int32)
+
+
+@wp.func
+def in_box(p: wp.vec3d, lo: wp.vec3d, hi: wp.vec3d, pad: wp.float64) -> bool:
+    """p within the box [lo, hi] grown by pad on every side."""
+    return (p[0] > lo[0] - pad and p[0] < hi[0] + pad and p[1] > lo[1] - pad
+            and p[1] < hi[1] + pad and p[2] > lo[2] - pad and p[2] < hi[2] + pad)
+
+
+@wp.func
+def body_within(xi: wp.vec3d, pad: wp.float64, bodies: Bodies, moving_only: int, with_mesh: int) -> int:
+    """1 where a wall (only a moving one, with `moving_only`) or, `with_mesh`, the mesh's
+    bounding box comes within `pad` of the point xi."""
+    near = int(0)
+    for b in range(bodies.n_planes):
+        if moving_only == 0 or wp.length(bodies.plane_velocity[b]) > F0:
+            if -wp.dot(xi - bodies.plane_point[b], bodies.plane_normal[b]) > -pad:
+                near = 1
+    if with_mesh == 1:
+        c_mesh = wp.quat_rotate_inv(bodies.mesh_orientation[0], xi - bodies.mesh_motion[0])
+        if in_box(c_mesh, bodies.mesh_box[0], bodies.mesh_box[1], pad):
+            near = 1
+    return near
+
+
+@wp.func
+def mesh_within(mesh: wp.uint64, p: wp.vec3d, dist: wp.float64, search: wp.float64) -> int:
+    """1 where the mesh's surface comes within `dist` of the point p (mesh frame), or p is
+    inside the mesh with the surface within `search` (>= dist); a point deeper inside than
+    `search` is not seen (as by the outline points' own queries, which search as far)."""
+    mq = wp.mesh_query_point_sign_normal(mesh, wp.vec3(float(p[0]), float(p[1]), float(p[2])),
+                                         float(search))
+    near = int(0)
+    if mq.result:
+        if mq.sign < 0.0:
+            near = 1
+        else:
+            cl = wp.mesh_eval_position(mesh, mq.face, mq.u, mq.v)
+            d = wp.length(wp.vec3d(wp.float64(cl[0]), wp.float64(cl[1]), wp.float64(cl[2])) - p)
+            if d <= dist:
+                near = 1
+    return near
+
+
+@wp.func
+def floe_near_mesh(bodies: Bodies, c_mesh: wp.vec3d, ri: wp.float64, hi: wp.float64,
+                   margin: wp.float64) -> int:
+    """1 where a floe (centre c_mesh in the mesh frame, radius ri, thickness hi) may come
+    within `margin` of the mesh: every part of it lies within r_corner of its centre, so
+    a centre farther than r_corner + margin from the surface cannot; one query at the
+    centre in place of the outline points' (a millimetre of slack for the single-precision
+    mesh). The bounding box is tried first."""
+    near = int(0)
+    if in_box(c_mesh, bodies.mesh_box[0], bodies.mesh_box[1], ri + hi + margin):
+        r_corner = wp.sqrt(ri * ri + QUARTER * hi * hi)
+        near = mesh_within(bodies.mesh, c_mesh, r_corner + margin + MESH_SLACK_M,
+                           wp.float64(2.0) * ri + hi + margin)
+    return near
+
+
+@wp.func
+def hull_zone(x_local: wp.float64, y_local: wp.float64, zone_x: wp.float64):
+    """0..5: bow port, bow starboard, midship port, midship starboard, stern port, stern
+    starboard (body frame: x forward, y to port)."""
+    z = 2
+    if x_local > zone_x:
+        z = 0
+    if x_local < -zone_x:
+        z = 4
+    if y_local < wp.float64(0.0):
+        z = z + 1
+    return z
+
+
+@wp.func
+def add_body_contact(load: Load, floe: Floe, body: int, p: wp.vec3d, depth: wp.float64,
+                     n: wp.vec3d, v_body: wp.vec3d, xi_old: wp.vec3d, law: ContactLaw,
+                     dt: wp.float64, bodies: Bodies, reactions: Reactions):
+    """One contact of the floe with `body` at the point p (depth m, n the unit normal from the
+    body into the floe, v_body the body's velocity at p, m/s): its spring's load on the floe
+    (and on its books), the opposite load on the body and, on the mesh, on its hull zone.
+    Returns the load and the spring's new extension (m)."""
+    sp = contact_spring(law, law.k_body, law.mu_body, floe.radius, floe.mass, depth, n,
+                        floe.v + wp.cross(floe.w, p - floe.x) - v_body, xi_old, dt)
+    load.force = load.force + sp.force
+    load.torque = load.torque + wp.cross(p - floe.x, sp.force)
+    load.elastic_energy = load.elastic_energy + sp.energy
+    load.body_power = load.body_power + wp.dot(sp.force, v_body)
+    load.loss_force = load.loss_force + sp.loss
+    load.loss_torque = load.loss_torque + wp.cross(p - floe.x, sp.loss)
+    load.loss_body = load.loss_body + wp.dot(sp.loss, v_body)
+    load.max_depth = wp.max(load.max_depth, depth)
+    load.n_contacts = load.n_contacts + 1
+    mesh_x = bodies.mesh_motion[0]
+    body_at = mesh_x
+    if body < bodies.n_planes:
+        body_at = bodies.plane_point[body]
+    wp.atomic_add(reactions.body_force, body, -sp.force)
+    wp.atomic_add(reactions.body_torque, body, wp.cross(p - body_at, -sp.force))
+    if body == bodies.n_planes:
+        pz = wp.quat_rotate_inv(bodies.mesh_orientation[0], p - mesh_x)
+        wp.atomic_add(reactions.zone_force, hull_zone(pz[0], pz[1], reactions.zone_x), -sp.force)
+        wp.atomic_add(reactions.mesh_contacts, 0, 1)
+    return load, sp.xi
+
+
+@wp.struct
+class Penetration:
+    """A point's deepest penetration into any body: depth (m, 0: none), the body (-1: none),
+    the unit normal out of it, and its velocity at the point (m/s)."""
+
+    depth: wp.float64
+    body: int
+    normal: wp.vec3d
+    v_body: wp.vec3d
+
+
+@wp.func
+def deepest_penetration(p: wp.vec3d, bodies: Bodies, mesh_near: int, search: wp.float64) -> Penetration:
+    """The walls' and, where `mesh_near`, the mesh's (within `search` of p, m) deepest hold of p."""
+    r = Penetration()
+    r.depth = F0
+    r.body = int(-1)
+    r.normal = wp.vec3d(F0, F0, F1)
+    r.v_body = wp.vec3d(F0, F0, F0)
+    for b in range(bodies.n_planes):
+        d = -wp.dot(p - bodies.plane_point[b], bodies.plane_normal[b])
+        if d > r.depth:
+            r.depth = d
+            r.body = b
+            r.normal = bodies.plane_normal[b]
+            r.v_body = bodies.plane_velocity[b]
+    if mesh_near == 1:
+        mesh_x = bodies.mesh_motion[0]
+        mesh_q = bodies.mesh_orientation[0]
+        pl = wp.quat_rotate_inv(mesh_q, p - mesh_x)
+        # only a point inside the mesh's bounding box can be inside the mesh
+        if in_box(pl, bodies.mesh_box[0], bodies.mesh_box[1], F0):
+            pl32 = wp.vec3(float(pl[0]), float(pl[1]), float(pl[2]))
+            mq = wp.mesh_query_point_sign_normal(bodies.mesh, pl32, float(search))
+            if mq.result and mq.sign < 0.0:
+                cl = wp.mesh_eval_position(bodies.mesh, mq.face, mq.u, mq.v)
+                cl64 = wp.vec3d(wp.float64(cl[0]), wp.float64(cl[1]), wp.float64(cl[2]))
+                d = wp.length(cl64 - pl)
+                if d > r.depth:
+                    r.depth = d
+                    r.body = bodies.n_planes
+                    r.normal = wp.quat_rotate(mesh_q, (cl64 - pl) / d)
+                    r.v_body = bodies.mesh_motion[1] + wp.cross(bodies.mesh_motion[2], p - mesh_x)
+    return r
+
+
+@wp.func
+def add_outline_contacts(load: Load, i: int, floe: Floe, bodies: Bodies, mesh_near: int,
+                         law: ContactLaw, dt: wp.float64, old: ContactHistory, new: ContactHistory,
+                         reactions: Reactions) -> Load:
+    """The floe's outline points (top and bottom faces) against every body near it."""
+    ni = floe.n_sides
+    ri = floe.radius
+    hi = floe.thickness
+    near = int(0)
+    for b in range(bodies.n_planes):
+        if -wp.dot(floe.x - bodies.plane_point[b], bodies.plane_normal[b]) > -(ri + hi):
+            near = 1
+    if mesh_near == 1:
+        near = 1
+    n_face = face_points(ni)
+    if near == 0:
+        n_face = 0
+    for k in range(SAMPLES):
+        new.bs_body[i, k] = -1
+    for k in range(2 * n_face):
+        lp = local_outline_point(ni, ri, k % n_face)
+        zk = -HALF * hi
+        if k >= n_face:
+            zk = HALF * hi
+        p = floe.x + wp.quat_rotate(floe.q, wp.vec3d(lp[0], lp[1], zk))
+        pen = deepest_penetration(p, bodies, mesh_near, wp.float64(2.0) * ri + hi)
+        if pen.body >= 0:
+            xi_prev = wp.vec3d(F0, F0, F0)
+            if old.bs_body[i, k] == pen.body:
+                xi_prev = old.bs_xi[i, k]
+            load, xi = add_body_contact(load, floe, pen.body, p, pen.depth, pen.normal, pen.v_body,
+                                        xi_prev, law, dt, bodies, reactions)
+            new.bs_body[i, k] = pen.body
+            new.bs_xi[i, k] = xi
+    return load
+
+
+@wp.func
+def prism_depth(pf: wp.vec3d, ni: int, ri: wp.float64, hi: wp.float64):
+    """How deep the point pf (floe frame) lies inside the prism, below its nearest face (m),
+    and that face's outward normal (floe frame)."""
+    d_face = HALF * hi - wp.abs(pf[2])
+    nloc = wp.vec3d(F0, F0, wp.sign(pf[2]))
+    if ni == 0:
+        rho = wp.sqrt(pf[0] * pf[0] + pf[1] * pf[1])
+        d_side = ri - rho
+        if d_side < d_face and rho > F0:
+            d_face = d_side
+            nloc = wp.vec3d(pf[0] / rho, pf[1] / rho, F0)
+    else:
+        r_in = ri * wp.cos(wp.float64(3.141592653589793) / wp.float64(ni))
+        for e in range(ni):
+            a_e = wp.float64(2.0) * wp.float64(3.141592653589793) * wp.float64(e + 1) / wp.float64(ni)
+            ne = wp.vec3d(wp.cos(a_e), wp.sin(a_e), F0)
+            d_side = r_in - wp.dot(pf, ne)
+            if d_side < d_face:
+                d_face = d_side
+                nloc = ne
+    return d_face, nloc
+
+
+@wp.func
+def add_feature_contact(load: Load, i: int, floe: Floe, c_mesh: wp.vec3d, bodies: Bodies,
+                        law: ContactLaw, dt: wp.float64, old: ContactHistory, new: ContactHistory,
+                        reactions: Reactions) -> Load:
+    """The sharp body edges (a stem) inside the floe: the feature point deepest inside the
+    prism (c_mesh: the floe's centre in the mesh frame) is one contact point, pushed out
+    through the prism's nearest face. A feature point inside the floe lies within r + h of
+    its centre."""
+    mesh_x = bodies.mesh_motion[0]
+    mesh_q = bodies.mesh_orientation[0]
+    fq = wp.hash_grid_query(bodies.feature_grid, wp.vec3(float(c_mesh[0]), float(c_mesh[1]),
+                                                         float(c_mesh[2])),
+                            float(floe.radius + floe.thickness))
+    fj = int(0)
+    deepest = F0
+    deep_p = wp.vec3d(F0, F0, F0)
+    deep_n = wp.vec3d(F0, F0, F1)
+    while wp.hash_grid_query_next(fq, fj):
+        fp = bodies.feature_points[fj]
+        pw = mesh_x + wp.quat_rotate(mesh_q, wp.vec3d(wp.float64(fp[0]), wp.float64(fp[1]),
+                                                       wp.float64(fp[2])))
+        d_face, nloc = prism_depth(wp.quat_rotate_inv(floe.q, pw - floe.x), floe.n_sides,
+                                   floe.radius, floe.thickness)
+        if d_face > deepest:
+            deepest = d_face
+            deep_p = pw
+            deep_n = wp.quat_rotate(floe.q, nloc)
+    # Used only where it is deeper than every outline point's contact, so one overlap is
+    # never counted twice.
+    if deepest > load.max_depth:
+        vb = bodies.mesh_motion[1] + wp.cross(bodies.mesh_motion[2], deep_p - mesh_x)
+        # the floe is pushed against the face normal (n from body to floe is -deep_n)
+        load, xi = add_body_contact(load, floe, bodies.n_planes, deep_p, deepest, -deep_n, vb,
+                                    old.ft_xi[i], law, dt, bodies, reactions)
+        new.ft_xi[i] = xi
+    return load
+
+
+@wp.func
+def add_body_contacts(load: Load, i: int, floe: Floe, bodies: Bodies, law: ContactLaw,
+                      dt: wp.float64, old: ContactHistory, new: ContactHistory,
+                      reactions: Reactions) -> Load:
+    """Floe i against the walls and the mesh: at its outline points, then at the mesh's feature
+    points; its springs from `old`, into `new`."""
+    c_mesh = wp.quat_rotate_inv(bodies.mesh_orientation[0], floe.x - bodies.mesh_motion[0])
+    # one query at the centre spares the 2 n_face point queries where the floe is off the hull
+    mesh_near = int(0)
+    if bodies.has_mesh == 1:
+        mesh_near = floe_near_mesh(bodies, c_mesh, floe.radius, floe.thickness, F0)
+    load = add_outline_contacts(load, i, floe, bodies, mesh_near, law, dt, old, new, reactions)
+    new.ft_xi[i] = wp.vec3d(F0, F0, F0)
+    if mesh_near == 1:
+        load = add_feature_contact(load, i, floe, c_mesh, bodies, law, dt, old, new, reactions)
+    return load

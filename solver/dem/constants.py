@@ -1,0 +1,33 @@
+"""Constants the DEM's device code shares: float64 literals, the sizes of the per-floe contact
+tables, two contact margins, and the build options of every kernel module.
+
+It sits at the bottom of the DEM's imports (beside `geometry`), so a stage module takes its
+constants from here and never from the kernel that calls it.
+"""
+
+import os
+
+import warp as wp
+
+from .geometry import MAX_OUTLINE
+
+F0 = wp.constant(wp.float64(0.0))
+F1 = wp.constant(wp.float64(1.0))
+HALF = wp.constant(wp.float64(0.5))
+QUARTER = wp.constant(wp.float64(0.25))
+
+MAX_NEIGHBOURS = 16        # floe-floe contacts remembered per floe (tangential springs)
+SAMPLES = 2 * MAX_OUTLINE  # body-contact samples per floe: outline points, top and bottom
+
+MESH_SLACK_M = wp.constant(wp.float64(1.0e-3))  # single-precision mesh queries: a safe margin
+# How fast a contact that started too deep is eased apart (see floe_contact), m/s
+OVERLAP_RECOVERY_M_S = wp.constant(wp.float64(0.05))
+
+# Deterministic atomics (the body reactions) unless BRASH_TURN_DETERMINISTIC=0, which
+# exists to measure what the guarantee costs.
+DETERMINISTIC = os.environ.get("BRASH_TURN_DETERMINISTIC", "1") != "0"
+# Warp keeps options per Python module: each module that defines kernels passes these to
+# wp.set_module_options (the @wp.func stages compile into the module of the kernel calling them).
+KERNEL_OPTIONS = {"enable_backward": False,
+                  "deterministic": wp.DeterministicMode.RUN_TO_RUN if DETERMINISTIC
+                  else wp.DeterministicMode.NOT_GUARANTEED}

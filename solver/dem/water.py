@@ -1,0 +1,145 @@
+"""The water's load on a floe: buoyancy of vertical columns and drag against the local water
+velocity, summed over an area rule on the floe's footprint (exact for quadratics)."""
+
+import warp as wp
+
+from .constants import F0, F1, HALF
+from .floe_arrays import Floe, Load
+from .geometry import PI, local_outline_point
+
+
+@wp.struct
+class Water:
+    rho: wp.float64            # kg/m^3
+    g: wp.float64              # m/s^2
+    c_form: wp.float64         # form drag on the submerged side area
+    c_skin: wp.float64         # skin friction on the bottom
+    c_vert: wp.float64         # normal drag of the bottom in heave
+
+
+@wp.func
+def buoyancy_potential(z_bottom: wp.float64, h: wp.float64) -> wp.float64:
+    """G(z) with -dG/dz = submerged length clamp(-z, 0, h) of a column whose bottom is at z."""
+    if z_bottom >= F0:
+        return F0
+    if z_bottom >= -h:
+        return HALF * z_bottom * z_bottom
+    return -h * z_bottom - HALF * h * h
+
+
+@wp.func
+def quadrature_point(n_sides: int, radius: wp.float64, k: int) -> wp.vec3d:
+    """(x, y, weight / area) of the area rule on a floe's footprint, exact for quadratics.
+
+    n-gon: the edge-midpoint rule on its n centre triangles: the n spoke midpoints (weight
+    2/(3n)) and the n outer edge midpoints (1/(3n)). Circle: 8 points on radius R/sqrt 2
+    (weight 1/8), which integrate 1, x, y, x^2, xy, y^2 exactly over the disk.
+    """
+    if n_sides == 0:
+        a = wp.float64(2.0) * wp.float64(3.141592653589793) * wp.float64(k) / wp.float64(8.0)
+        r = radius / wp.sqrt(wp.float64(2.0))
+        return wp.vec3d(r * wp.cos(a), r * wp.sin(a), F1 / wp.float64(8.0))
+    n = n_sides
+    if k < n:
+        v = local_outline_point(n, radius, k)
+        return wp.vec3d(HALF * v[0], HALF * v[1], wp.float64(2.0) / (wp.float64(3.0) * wp.float64(n)))
+    v1 = local_outline_point(n, radius, k - n)
+    v2 = local_outline_point(n, radius, (k - n + 1) % n)
+    return wp.vec3d(HALF * (v1[0] + v2[0]), HALF * (v1[1] + v2[1]),
+                    F1 / (wp.float64(3.0) * wp.float64(n)))
+
+
+@wp.struct
+class WaterLoad:
+    force: wp.vec3d
+    torque: wp.vec3d           # about the floe's centre
+    drag: wp.vec3d             # the drag part of force and torque
+    drag_torque: wp.vec3d
+
+
+@wp.func
+def water_column(acc: WaterLoad, water: Water, centre: wp.vec3d, rot: wp.mat33d, v: wp.vec3d,
+                 omega: wp.vec3d, u_water: wp.vec3d, h: wp.float64, area: wp.float64,
+                 lx: wp.float64, ly: wp.float64, weight: wp.float64, radius: wp.float64) -> WaterLoad:
+    """Buoyancy and drag of one column of the floe (footprint point (lx, ly), area weight).
+
+    Buoyancy rho_w g A_k s, s = clamp(-z_bottom, 0, h) the submerged length, upward at the
+    centre of the column's submerged part (bottom + s/2 along the floe's axis), so a
+    tilted floe has its true metacentric height GM = KB + I_wp/V - KG (applied at the
+    bottom instead, the KB term would be lost and near-cubic floes would capsize). Drag
+    against the water velocity u: skin friction 1/2 rho_w C_skin A_k |u_h| u_h on the bottom,
+    form drag 1/2 rho_w C_form (2 R s) |u_h| u_h shared by area over the side, and heave
+    drag 1/2 rho_w C_vert A_k |u_z| u_z.
+    """
+    a_k = weight * area
+    bottom = centre + rot * wp.vec3d(lx, ly, -HALF * h)
+    sub = wp.clamp(-bottom[2], F0, h)
+    r_k = rot * wp.vec3d(lx, ly, -HALF * h + HALF * sub)
+    f = wp.vec3d(F0, F0, water.rho * water.g * a_k * sub)
+    if sub > F0:
+        u = v + wp.cross(omega, r_k) - u_water
+        uh = wp.vec3d(u[0], u[1], F0)
+        side = water.c_form * wp.float64(2.0) * radius * sub * weight
+        drag = -uh * (HALF * water.rho * (water.c_skin * a_k + side) * wp.length(uh))
+        drag = drag - wp.vec3d(F0, F0, HALF * water.rho * water.c_vert * a_k * wp.abs(u[2]) * u[2])
+        f = f + drag
+        acc.drag = acc.drag + drag
+        acc.drag_torque = acc.drag_torque + wp.cross(r_k, drag)
+    acc.force = acc.force + f
+    acc.torque = acc.torque + wp.cross(r_k, f)
+    return acc
+
+
+@wp.func
+def water_load(water: Water, centre: wp.vec3d, rot: wp.mat33d, v: wp.vec3d, omega: wp.vec3d,
+               u_water: wp.vec3d, n_sides: int, radius: wp.float64, h: wp.float64,
+               area: wp.float64) -> WaterLoad:
+    """Sum of `water_column` over the footprint's area rule, exact for quadratics:
+    n-gon: the edge-midpoint rule on its n centre triangles (spoke midpoints 2/(3n), outer
+    edge midpoints 1/(3n)); circle: 8 points on radius R/sqrt 2 (1/8 each), which
+    integrate 1, x, y, x^2, xy, y^2 exactly over the disk."""
+    wl = WaterLoad()
+    if n_sides == 0:
+        rq = radius / wp.sqrt(wp.float64(2.0))
+        for k in range(8):
+            ang = wp.float64(0.25) * PI * wp.float64(k)
+            wl = water_column(wl, water, centre, rot, v, omega, u_water, h, area,
+                              rq * wp.cos(ang), rq * wp.sin(ang), F1 / wp.float64(8.0), radius)
+        return wl
+    step = wp.float64(2.0) * PI / wp.float64(n_sides)
+    cs = wp.cos(step)
+    sn = wp.sin(step)
+    c0 = radius * wp.cos(HALF * step)
+    s0 = radius * wp.sin(HALF * step)
+    w_spoke = wp.float64(2.0) / (wp.float64(3.0) * wp.float64(n_sides))
+    w_edge = F1 / (wp.float64(3.0) * wp.float64(n_sides))
+    for k in range(n_sides):
+        c1 = c0 * cs - s0 * sn
+        s1 = s0 * cs + c0 * sn
+        wl = water_column(wl, water, centre, rot, v, omega, u_water, h, area, HALF * c0,
+                          HALF * s0, w_spoke, radius)
+        wl = water_column(wl, water, centre, rot, v, omega, u_water, h, area, HALF * (c0 + c1),
+                          HALF * (s0 + s1), w_edge, radius)
+        c0 = c1
+        s0 = s1
+    return wl
+
+
+@wp.func
+def quadrature_count(n_sides: int) -> int:
+    if n_sides == 0:
+        return 8
+    return 2 * n_sides
+
+
+@wp.func
+def add_water(load: Load, water: Water, floe: Floe, u_water: wp.vec3d) -> Load:
+    """The water's load on the floe (`water_load`), with u_water the water's velocity at it
+    (m/s); its drag is a dissipative force of the energy books (see `integrate`)."""
+    wl = water_load(water, floe.x, wp.quat_to_matrix(floe.q), floe.v, floe.w, u_water, floe.n_sides,
+                    floe.radius, floe.thickness, floe.area)
+    load.force = load.force + wl.force
+    load.torque = load.torque + wl.torque
+    load.loss_force = wl.drag
+    load.loss_torque = wl.drag_torque
+    return load
