@@ -5,7 +5,7 @@ import warp as wp
 
 from .constants import HALF, KERNEL_OPTIONS
 from .floe_arrays import Floes
-from .water import Water, buoyancy_potential, quadrature_count, quadrature_point
+from .water import Water, area_point, area_rule, area_rule_next, buoyancy_potential
 
 wp.set_module_options(KERNEL_OPTIONS)
 
@@ -28,11 +28,12 @@ def floe_energy(floes: Floes, water: Water, kinetic: wp.array(dtype=wp.float64),
     kinetic[i] = HALF * mass * wp.dot(v, v) + HALF * (
         I[0] * wb[0] * wb[0] + I[1] * wb[1] * wb[1] + I[2] * wb[2] * wb[2])
     pe = mass * water.g * x[2]
-    ni = int(floes.n_sides[i])
-    for k in range(quadrature_count(ni)):
-        qp = quadrature_point(ni, floes.radius[i], k)
-        bottom = x + wp.quat_rotate(q, wp.vec3d(qp[0], qp[1], -HALF * h))
-        pe = pe + water.rho * water.g * qp[2] * floes.area[i] * buoyancy_potential(bottom[2], h)
+    rule = area_rule(int(floes.n_sides[i]), floes.radius[i])   # the water load's (see `water`)
+    for k in range(rule.count):
+        p = area_point(rule, k)
+        bottom = x + wp.quat_rotate(q, wp.vec3d(p[0], p[1], -HALF * h))
+        pe = pe + water.rho * water.g * p[2] * floes.area[i] * buoyancy_potential(bottom[2], h)
+        rule = area_rule_next(rule, k)
     potential[i] = pe
 
 

@@ -5,7 +5,7 @@ import warp as wp
 
 from .constants import F0, F1, HALF
 from .floe_arrays import Floe, Load
-from .geometry import PI, local_outline_point
+from .geometry import PI
 
 
 @wp.struct
@@ -27,26 +27,73 @@ def buoyancy_potential(z_bottom: wp.float64, h: wp.float64) -> wp.float64:
     return -h * z_bottom - HALF * h * h
 
 
-@wp.func
-def quadrature_point(n_sides: int, radius: wp.float64, k: int) -> wp.vec3d:
-    """(x, y, weight / area) of the area rule on a floe's footprint, exact for quadratics.
+@wp.struct
+class AreaRule:
+    """The area rule on a floe's footprint, exact for quadratics, walked point by point (see
+    `area_point` and `area_rule_next`).
 
-    n-gon: the edge-midpoint rule on its n centre triangles: the n spoke midpoints (weight
-    2/(3n)) and the n outer edge midpoints (1/(3n)). Circle: 8 points on radius R/sqrt 2
-    (weight 1/8), which integrate 1, x, y, x^2, xy, y^2 exactly over the disk.
+    n-gon: the edge-midpoint rule on its n centre triangles, triangle by triangle: its spoke
+    midpoint (weight 2/(3n)), then its outer edge midpoint (1/(3n)); the triangle's two
+    vertices (c0, s0) and (c1, s1) are turned on by one triangle's angle 2 pi/n at a time.
+    Circle: 8 points on radius R/sqrt 2 (weight 1/8), which integrate 1, x, y, x^2, xy,
+    y^2 exactly over the disk. Weights are fractions of the footprint's area.
     """
+
+    n_sides: int
+    count: int                 # points: 2 n, or 8 on a circle
+    radius: wp.float64         # circle: the points' radius R/sqrt 2, m
+    cos_step: wp.float64       # n-gon: the turn by one triangle
+    sin_step: wp.float64
+    c0: wp.float64             # the triangle's first outer vertex (body frame), m
+    s0: wp.float64
+    c1: wp.float64             # and its second
+    s1: wp.float64
+    w_spoke: wp.float64
+    w_edge: wp.float64
+
+
+@wp.func
+def area_rule(n_sides: int, radius: wp.float64) -> AreaRule:
+    """The rule at its first point, for a floe of n_sides (0: circle) and circumradius (m)."""
+    r = AreaRule()
+    r.n_sides = n_sides
     if n_sides == 0:
-        a = wp.float64(2.0) * wp.float64(3.141592653589793) * wp.float64(k) / wp.float64(8.0)
-        r = radius / wp.sqrt(wp.float64(2.0))
-        return wp.vec3d(r * wp.cos(a), r * wp.sin(a), F1 / wp.float64(8.0))
-    n = n_sides
-    if k < n:
-        v = local_outline_point(n, radius, k)
-        return wp.vec3d(HALF * v[0], HALF * v[1], wp.float64(2.0) / (wp.float64(3.0) * wp.float64(n)))
-    v1 = local_outline_point(n, radius, k - n)
-    v2 = local_outline_point(n, radius, (k - n + 1) % n)
-    return wp.vec3d(HALF * (v1[0] + v2[0]), HALF * (v1[1] + v2[1]),
-                    F1 / (wp.float64(3.0) * wp.float64(n)))
+        r.count = 8
+        r.radius = radius / wp.sqrt(wp.float64(2.0))
+        return r
+    step = wp.float64(2.0) * PI / wp.float64(n_sides)
+    r.count = 2 * n_sides
+    r.cos_step = wp.cos(step)
+    r.sin_step = wp.sin(step)
+    r.c0 = radius * wp.cos(HALF * step)
+    r.s0 = radius * wp.sin(HALF * step)
+    r.c1 = r.c0 * r.cos_step - r.s0 * r.sin_step
+    r.s1 = r.s0 * r.cos_step + r.c0 * r.sin_step
+    r.w_spoke = wp.float64(2.0) / (wp.float64(3.0) * wp.float64(n_sides))
+    r.w_edge = F1 / (wp.float64(3.0) * wp.float64(n_sides))
+    return r
+
+
+@wp.func
+def area_point(rule: AreaRule, k: int) -> wp.vec3d:
+    """Point k of the rule: (x, y, weight), for the rule walked on to k."""
+    if rule.n_sides == 0:
+        ang = wp.float64(0.25) * PI * wp.float64(k)
+        return wp.vec3d(rule.radius * wp.cos(ang), rule.radius * wp.sin(ang), F1 / wp.float64(8.0))
+    if k % 2 == 0:
+        return wp.vec3d(HALF * rule.c0, HALF * rule.s0, rule.w_spoke)
+    return wp.vec3d(HALF * (rule.c0 + rule.c1), HALF * (rule.s0 + rule.s1), rule.w_edge)
+
+
+@wp.func
+def area_rule_next(rule: AreaRule, k: int) -> AreaRule:
+    """The rule walked on past point k: an n-gon's next triangle after an edge midpoint."""
+    if rule.n_sides != 0 and k % 2 == 1:
+        rule.c0 = rule.c1
+        rule.s0 = rule.s1
+        rule.c1 = rule.c0 * rule.cos_step - rule.s0 * rule.sin_step
+        rule.s1 = rule.s0 * rule.cos_step + rule.c0 * rule.sin_step
+    return rule
 
 
 @wp.struct
@@ -94,42 +141,14 @@ def water_column(acc: WaterLoad, water: Water, centre: wp.vec3d, rot: wp.mat33d,
 def water_load(water: Water, centre: wp.vec3d, rot: wp.mat33d, v: wp.vec3d, omega: wp.vec3d,
                u_water: wp.vec3d, n_sides: int, radius: wp.float64, h: wp.float64,
                area: wp.float64) -> WaterLoad:
-    """Sum of `water_column` over the footprint's area rule, exact for quadratics:
-    n-gon: the edge-midpoint rule on its n centre triangles (spoke midpoints 2/(3n), outer
-    edge midpoints 1/(3n)); circle: 8 points on radius R/sqrt 2 (1/8 each), which
-    integrate 1, x, y, x^2, xy, y^2 exactly over the disk."""
+    """Sum of `water_column` over the footprint's area rule (`AreaRule`)."""
     wl = WaterLoad()
-    if n_sides == 0:
-        rq = radius / wp.sqrt(wp.float64(2.0))
-        for k in range(8):
-            ang = wp.float64(0.25) * PI * wp.float64(k)
-            wl = water_column(wl, water, centre, rot, v, omega, u_water, h, area,
-                              rq * wp.cos(ang), rq * wp.sin(ang), F1 / wp.float64(8.0), radius)
-        return wl
-    step = wp.float64(2.0) * PI / wp.float64(n_sides)
-    cs = wp.cos(step)
-    sn = wp.sin(step)
-    c0 = radius * wp.cos(HALF * step)
-    s0 = radius * wp.sin(HALF * step)
-    w_spoke = wp.float64(2.0) / (wp.float64(3.0) * wp.float64(n_sides))
-    w_edge = F1 / (wp.float64(3.0) * wp.float64(n_sides))
-    for k in range(n_sides):
-        c1 = c0 * cs - s0 * sn
-        s1 = s0 * cs + c0 * sn
-        wl = water_column(wl, water, centre, rot, v, omega, u_water, h, area, HALF * c0,
-                          HALF * s0, w_spoke, radius)
-        wl = water_column(wl, water, centre, rot, v, omega, u_water, h, area, HALF * (c0 + c1),
-                          HALF * (s0 + s1), w_edge, radius)
-        c0 = c1
-        s0 = s1
+    rule = area_rule(n_sides, radius)
+    for k in range(rule.count):
+        p = area_point(rule, k)
+        wl = water_column(wl, water, centre, rot, v, omega, u_water, h, area, p[0], p[1], p[2], radius)
+        rule = area_rule_next(rule, k)
     return wl
-
-
-@wp.func
-def quadrature_count(n_sides: int) -> int:
-    if n_sides == 0:
-        return 8
-    return 2 * n_sides
 
 
 @wp.func
