@@ -126,6 +126,26 @@ def max_separation(ca: wp.vec2d, ya: wp.float64, na: int, ra: wp.float64,
     return wp.vec2d(best, wp.float64(best_k))
 
 
+@wp.struct
+class Polygon:
+    """A regular polygon in the water plane: centre (m), yaw, sides, circumradius (m)."""
+
+    centre: wp.vec2d
+    yaw: wp.float64
+    n_sides: int
+    radius: wp.float64
+
+
+@wp.func
+def polygon(centre: wp.vec2d, yaw: wp.float64, n_sides: int, radius: wp.float64) -> Polygon:
+    p = Polygon()
+    p.centre = centre
+    p.yaw = yaw
+    p.n_sides = n_sides
+    p.radius = radius
+    return p
+
+
 @wp.func
 def polygon_contact(ca: wp.vec2d, ya: wp.float64, na: int, ra: wp.float64,
                     cb: wp.vec2d, yb: wp.float64, nb: int, rb: wp.float64) -> PlanarContact:
@@ -139,40 +159,28 @@ def polygon_contact(ca: wp.vec2d, ya: wp.float64, na: int, ra: wp.float64,
     ref_is_a = int(1)
     if sep_b[0] > sep_a[0] + wp.float64(1.0e-12):
         ref_is_a = 0
-    cr = ca
-    yr = ya
-    nr = na
-    rr = ra
-    ci = cb
-    yi = yb
-    ni = nb
-    ri = rb
+    ref = polygon(ca, ya, na, ra)  # the reference face's polygon, and the incident one
+    other = polygon(cb, yb, nb, rb)
     k = int(sep_a[1])
     depth = -sep_a[0]
     if ref_is_a == 0:
-        cr = cb
-        yr = yb
-        nr = nb
-        rr = rb
-        ci = ca
-        yi = ya
-        ni = na
-        ri = ra
+        ref = polygon(cb, yb, nb, rb)
+        other = polygon(ca, ya, na, ra)
         k = int(sep_b[1])
         depth = -sep_b[0]
-    nref = face_normal(yr, nr, k)
-    r1 = outline_vertex(cr, yr, nr, rr, k)
-    r2 = outline_vertex(cr, yr, nr, rr, k + 1)
+    nref = face_normal(ref.yaw, ref.n_sides, k)
+    r1 = outline_vertex(ref.centre, ref.yaw, ref.n_sides, ref.radius, k)
+    r2 = outline_vertex(ref.centre, ref.yaw, ref.n_sides, ref.radius, k + 1)
     # Incident edge: the face of the other polygon most opposed to the reference normal.
     inc = int(0)
     most = wp.float64(1.0e30)
-    for j in range(ni):
-        d = wp.dot(face_normal(yi, ni, j), nref)
+    for j in range(other.n_sides):
+        d = wp.dot(face_normal(other.yaw, other.n_sides, j), nref)
         if d < most:
             most = d
             inc = j
-    p1 = outline_vertex(ci, yi, ni, ri, inc)
-    p2 = outline_vertex(ci, yi, ni, ri, inc + 1)
+    p1 = outline_vertex(other.centre, other.yaw, other.n_sides, other.radius, inc)
+    p2 = outline_vertex(other.centre, other.yaw, other.n_sides, other.radius, inc + 1)
     # Clip the incident edge to the reference face's extent along its tangent.
     t = wp.normalize(r2 - r1)
     lo = wp.dot(t, r1)
