@@ -9,6 +9,10 @@ import math
 import numpy as np
 import warp as wp
 
+from .body_contact import Bodies as BodyArrays
+from .body_contact import Reactions, body_arrays
+from .floe_arrays import struct_from
+
 
 def sharp_edge_points(vertices: np.ndarray, triangles: np.ndarray, angle_deg: float,
                       spacing: float) -> np.ndarray:
@@ -52,7 +56,8 @@ class Bodies:
     `mesh_moving`: each step moves the mesh on with its velocity (its owner sets the pose
     and velocity every coupling interval); False: it stays where it was put. `revision`
     counts the changes that allocate new body arrays (a captured graph holds the arrays of
-    its capture).
+    its capture); `arrays` and `reactions` are the kernels' views of them (see
+    body_contact.Bodies and Reactions), made anew at each such change.
     """
 
     def __init__(self, model, mesh_moving: bool = False, zone_x_m: float = 0.0):
@@ -80,6 +85,7 @@ class Bodies:
         self.load_from_step = 0            # the step count of the last take_mesh_load
         self.plane_point, self.plane_normal, self.plane_velocity = self._plane_arrays()
         self.body_force, self.body_torque = self._body_wrench_arrays()
+        self.arrays, self.reactions = self._kernel_views()
 
     @property
     def mesh_body_id(self) -> int:
@@ -96,6 +102,7 @@ class Bodies:
                             np.asarray(velocity, float)))
         self.plane_point, self.plane_normal, self.plane_velocity = self._plane_arrays()
         self.body_force, self.body_torque = self._body_wrench_arrays()
+        self.arrays, self.reactions = self._kernel_views()
         self.revision += 1
         return len(self.planes) - 1
 
@@ -119,6 +126,15 @@ class Bodies:
         n_bodies = len(self.planes) + (1 if self.mesh is not None else 0)
         return (wp.zeros(max(n_bodies, 1), dtype=wp.vec3d, device=self.device),
                 wp.zeros(max(n_bodies, 1), dtype=wp.vec3d, device=self.device))
+
+    def _kernel_views(self) -> tuple[BodyArrays, Reactions]:
+        """The bodies and their reaction sums as the kernels take them."""
+        arrays = body_arrays(len(self.planes), self.plane_point, self.plane_normal,
+                             self.plane_velocity, self.mesh, self.mesh_motion,
+                             self.mesh_orientation, self.mesh_box, self.feature_grid,
+                             self.feature_points)
+        reactions = struct_from(Reactions, self, zone_x=self.zone_x_m)
+        return arrays, reactions
 
     def set_mesh(self, vertices, triangles, feature_angle_deg: float = 30.0,
                  feature_spacing_m: float | None = None) -> int:
@@ -145,6 +161,7 @@ class Bodies:
         self.mesh_box = wp.array(np.array([vertices.min(0), vertices.max(0)]), dtype=wp.vec3d,
                                  device=self.device)
         self.body_force, self.body_torque = self._body_wrench_arrays()
+        self.arrays, self.reactions = self._kernel_views()
         self.revision += 1
         return self.mesh_body_id
 

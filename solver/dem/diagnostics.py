@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import warp as wp
 
-from .kernels import floe_energy
+from .energy import eval_floe_energy
 
 
 class DivergenceError(RuntimeError):
@@ -21,15 +21,14 @@ class Diagnostics:
         self.model, self.state = model, state
         self.kinetic = wp.zeros(model.n, dtype=wp.float64, device=model.device)
         self.potential = wp.zeros(model.n, dtype=wp.float64, device=model.device)
+        self._floes = state.kernel_views(model)[0]
 
     def energies(self) -> dict[str, float]:
         """The floes' kinetic, potential (gravity and buoyancy) and elastic energy (J) now,
         and the books since the start (dissipated, work of the bodies; where the stepper
         tracks energy)."""
         md, st = self.model, self.state
-        wp.launch(floe_energy, dim=md.n, device=md.device, inputs=[
-            st.x, st.q, st.v, st.w, md.mass, md.inertia, md.n_sides, md.radius,
-            md.thickness, md.area, md.water_law, self.kinetic, self.potential])
+        eval_floe_energy(md.device, md.n, self._floes, md.water_law, self.kinetic, self.potential)
         return {"kinetic_j": float(self.kinetic.numpy().sum()),
                 "potential_j": float(self.potential.numpy().sum()),
                 "elastic_j": float(st.elastic_energy.numpy().sum()),

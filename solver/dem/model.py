@@ -9,8 +9,9 @@ import numpy as np
 import warp as wp
 
 from . import calibration
+from .contact_law import ContactLaw
 from .geometry import MAX_SIDES
-from .kernels import ContactLaw, Water
+from .water import Water
 
 # Culling thresholds: a floe is at rest below this speed (m/s) and in equilibrium when its
 # net force is below this fraction of its weight.

@@ -6,7 +6,8 @@ from __future__ import annotations
 import numpy as np
 import warp as wp
 
-from .kernels import MAX_NEIGHBOURS, SAMPLES
+from .constants import MAX_NEIGHBOURS, SAMPLES
+from .floe_arrays import ContactHistory, Floes, Loads, struct_from
 
 
 def yaw_quaternion(yaw):
@@ -80,6 +81,16 @@ class FloeState:
         self.steps = 0
         self.dissipated_j = 0.0
         self.body_work_j = 0.0
+
+    def kernel_views(self, model) -> tuple[Floes, Loads, list[ContactHistory]]:
+        """The floes (with `model`'s static arrays), their loads and the two contact
+        histories as the kernels take them (see floe_arrays): the arrays themselves, so one
+        view serves the whole run."""
+        floes = struct_from(Floes, None, x=self.x, q=self.q, v=self.v, w=self.w, mass=model.mass,
+                            inertia=model.inertia, n_sides=model.n_sides, radius=model.radius,
+                            thickness=model.thickness, area=model.area)
+        return (floes, struct_from(Loads, self),
+                [struct_from(ContactHistory, h) for h in self.history])
 
     def arrays(self) -> dict[str, np.ndarray]:
         """Host copies of x, q, v and w."""

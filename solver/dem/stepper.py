@@ -8,8 +8,11 @@ import math
 import numpy as np
 import warp as wp
 
+from .culling import check_sleep, classify_rates
 from .far_field import apply_frozen, freeze_far_field
-from .kernels import advance_mesh, classify, floe_forces, integrate, sleep
+from .floe_arrays import Selection, struct_from
+from .forces import eval_floe_forces
+from .integrate import advance_mesh_body, integrate_floes
 from .model import GRAVITY
 
 # Fastest a floe or body may move for the culling margin (m/s): a few times the study's
@@ -41,7 +44,7 @@ class Stepper:
     frequency (model.stable_dt); given a coupling interval `interval_s`, the interval is
     split into `steps_per_interval` steps (see `split_interval`), `coarse_ratio` short
     steps per long step where `multirate`. `cull`: floes at rest are skipped, checked every
-    `cull_interval` steps (see kernels.sleep). `track_energy`: the dissipation and the work
+    `cull_interval` steps (see culling.sleep). `track_energy`: the dissipation and the work
     of the bodies are added to the state's books every step (the host then joins every
     step, so `run` steps one by one).
     """
@@ -67,6 +70,8 @@ class Stepper:
         self._awake_old = wp.ones(n, dtype=wp.int32, device=d)
         self._no_ids = wp.zeros(1, dtype=wp.int32, device=d)
         self._ids = wp.zeros(65, dtype=wp.int32, device=d)   # the listed floes: count, ids
+        # the kernels' views of the floes, their loads and histories (the same arrays all run)
+        self._floes, self._loads, self._histories = state.kernel_views(model)
         self._sleep_gap = 0        # the longest captured graph (one check at each end)
         self._query_margin = 0.0   # widening of the neighbour query (stale grid in graphs)
         self._in_capture = False
@@ -180,36 +185,17 @@ class Stepper:
         """Launch one step's kernels: the floes' forces, the mesh's advance, the floes'
         integration (over `id_list`, its length first, with use_ids)."""
         md, st, bd = self.model, self.state, self.bodies
-        old, new = st.history[parity], st.history[1 - parity]
-        dt, m = self.dt, self.coarse_ratio
-        has_mesh = 1 if bd.mesh is not None else 0
-        mesh_id = bd.mesh.id if has_mesh else wp.uint64(0)
-        fine_flag = 1 if fine_only else 0
-        wp.launch(floe_forces, dim=dim, device=self.device, inputs=[
-            st.x, st.q, st.v, st.w, md.mass, md.n_sides, md.radius,
-            md.thickness, md.area, st.water_velocity, st.external_force, st.awake,
-            st.fine, fine_flag, st.computed, id_list, use_ids, self.grid.id,
-            query_radius, md.law, md.water_law,
-            wp.float64(dt), old["nb_id"], old["nb_xi"], old["nb_up"], old["nb_d0"],
-            new["nb_id"], new["nb_xi"], new["nb_up"], new["nb_d0"],
-            len(bd.planes), bd.plane_point, bd.plane_normal, bd.plane_velocity,
-            has_mesh, mesh_id, bd.mesh_motion, bd.mesh_orientation,
-            bd.mesh_box, bd.feature_grid.id, bd.feature_points,
-            old["bs_body"], old["bs_xi"], new["bs_body"], new["bs_xi"], old["ft_xi"],
-            new["ft_xi"], st.force, st.torque, st.elastic_energy,
-            st.body_power, st.max_depth, st.n_contacts, bd.body_force, bd.body_torque,
-            st.loss_force, st.loss_torque, st.loss_body,
-            wp.float64(bd.zone_x_m), bd.zone_force, bd.mesh_contacts])
-        if has_mesh:
-            wp.launch(advance_mesh, dim=1, device=self.device, inputs=[
-                bd.mesh_motion, bd.mesh_orientation, bd.body_force, bd.body_torque,
-                len(bd.planes), bd.mesh_wrench_sum,
-                wp.float64(dt if bd.mesh_moving else 0.0)])
-        wp.launch(integrate, dim=dim, device=self.device, inputs=[
-            st.x, st.q, st.v, st.w, st.x32, md.mass, md.inertia, st.fixed,
-            st.awake, st.fine, fine_flag, wp.float64(m), id_list, use_ids, st.force,
-            st.torque, wp.float64(dt), st.loss_force, st.loss_torque, st.loss_body,
-            st.dissipation_step])
+        old, new = self._histories[parity], self._histories[1 - parity]
+        selection = struct_from(Selection, st, fine_only=1 if fine_only else 0, ids=id_list,
+                                use_ids=use_ids)
+        eval_floe_forces(self.device, dim, self._floes, st.water_velocity, st.external_force,
+                         selection, st.computed, self.grid, query_radius, md.law, md.water_law,
+                         self.dt, old, new, bd.arrays, self._loads, bd.reactions)
+        if bd.mesh is not None:
+            advance_mesh_body(self.device, bd.arrays, bd.reactions, bd.mesh_wrench_sum,
+                              self.dt if bd.mesh_moving else 0.0)
+        integrate_floes(self.device, dim, self._floes, st.x32, st.fixed, selection,
+                        self.coarse_ratio, self._loads, self.dt, st.dissipation_step)
 
     def _capture(self, graph_steps: int) -> None:
         """Record `graph_steps` steps in a CUDA graph. Where the hash grid's rebuild cannot be
@@ -268,13 +254,9 @@ class Stepper:
             self.grid.build(st.x32, float(2.0 * md.radius_max))
         if m > 1 and not fine_only:
             margin = 2.0 * CULL_SPEED_LIMIT_M_S * dt * m  # both sides moving, one long step
-            wp.launch(classify, dim=md.n, device=self.device, inputs=[
-                st.x, md.radius, md.thickness, st.n_contacts, self.grid.id,
-                float(2.0 * md.radius_max + margin + self._query_margin), wp.float64(margin),
-                len(bd.planes), bd.plane_point, bd.plane_normal, bd.plane_velocity,
-                1 if bd.mesh is not None else 0, bd.mesh_motion, bd.mesh_orientation,
-                bd.mesh_box, bd.mesh.id if bd.mesh is not None else wp.uint64(0), st.awake,
-                st.fine])
+            classify_rates(self.device, md.n, self._floes, self._loads, self.grid,
+                           float(2.0 * md.radius_max + margin + self._query_margin), margin,
+                           bd.arrays, st.awake, st.fine)
         bd.body_force.zero_()
         bd.body_torque.zero_()
         self._step_launches(st.steps % 2, fine_only, md.n, self._no_ids, 0,
@@ -299,15 +281,10 @@ class Stepper:
         md, st, bd = self.model, self.state, self.bodies
         wp.copy(self._awake_old, st.awake)
         margin = self.cull_margin_m()
-        wp.launch(sleep, dim=md.n, device=self.device, inputs=[
-            st.x, st.v, st.w, md.radius, md.thickness, md.mass, st.force,
-            st.torque, st.n_contacts, st.water_velocity, self._awake_old, st.frozen,
-            self.grid.id,
-            float(2.0 * md.radius_max + margin), wp.float64(margin),
-            wp.float64(md.rest_speed_m_s), wp.float64(md.rest_force_fraction), wp.float64(GRAVITY),
-            len(bd.planes), bd.plane_point, bd.plane_normal, bd.plane_velocity,
-            1 if bd.mesh is not None else 0, bd.mesh_motion, bd.mesh_orientation,
-            bd.mesh_box, st.awake])
+        check_sleep(self.device, md.n, self._floes, self._loads, st.water_velocity,
+                    self._awake_old, st.frozen, self.grid, float(2.0 * md.radius_max + margin),
+                    margin, md.rest_speed_m_s, md.rest_force_fraction, GRAVITY, bd.arrays,
+                    st.awake)
 
     # ---- freeze
     def freeze(self, mask: np.ndarray) -> int:
