@@ -26,15 +26,21 @@ def _case_args(p: argparse.ArgumentParser) -> None:
                    help="NetCDF file to write (written atomically: a temporary name, then renamed)")
 
 
+def _study_case(study, case_id: str | None, option: str, study_file) -> dict:
+    """The case `case_id` of `study` (read from study_file), named by `option` on error."""
+    allowed = f"allowed values: {', '.join(study.cases)}"
+    if case_id is None:
+        raise CaseError(option, f"required with a study; {allowed}")
+    if case_id not in study.cases:
+        raise CaseError(option, f"{case_id!r} is not a case of {study_file}; {allowed}")
+    return study.cases[case_id]
+
+
 def _read_case(args) -> dict:
     if bool(args.case_file) == bool(args.study):
         raise CaseError("", "give either CASE or --study with --case")
     if args.study:
-        study = load_study(args.study)
-        if args.case_id not in study.cases:
-            raise CaseError("--case", f"{args.case_id!r} is not a case of {args.study}; "
-                            f"allowed values: {', '.join(study.cases)}")
-        case = study.cases[args.case_id]
+        case = _study_case(load_study(args.study), args.case_id, "--case", args.study)
     else:
         if args.case_id:
             raise CaseError("--case", "only with --study")
@@ -98,10 +104,8 @@ def _warm_kernels(args) -> None:
 def _cases(args) -> None:
     study = load_study(args.study_file)
     if args.show:
-        if args.show not in study.cases:
-            raise CaseError("--show", f"{args.show!r} is not a case of {args.study_file}; "
-                            f"allowed values: {', '.join(study.cases)}")
-        print(yaml.safe_dump(study.cases[args.show], sort_keys=False), end="")
+        case = _study_case(study, args.show, "--show", args.study_file)
+        print(yaml.safe_dump(case, sort_keys=False), end="")
         return
     for case_id, case in study.cases.items():
         label = f"  [{case['reference_case']}]" if case.get("reference_case") else ""
@@ -111,22 +115,16 @@ def _cases(args) -> None:
 def _calibrate_ship(args) -> None:
     from .ship.calibrate import calibrate
 
-    study = load_study(args.study)
-    if args.case_id not in study.cases:
-        raise CaseError("--case", f"{args.case_id!r} is not a case of {args.study}; "
-                        f"allowed values: {', '.join(study.cases)}")
-    for key, value in calibrate(study.cases[args.case_id]).items():
+    case = _study_case(load_study(args.study), args.case_id, "--case", args.study)
+    for key, value in calibrate(case).items():
         print(f"{key}: {value:.6g}")
 
 
 def _fsicr(args) -> None:
     from .ship.fsicr import model_scale_resistance_n
 
-    study = load_study(args.study_file)
-    if args.case_id not in study.cases:
-        raise CaseError("CASE", f"{args.case_id!r} is not a case of {args.study_file}; "
-                                f"allowed values: {', '.join(study.cases)}")
-    r = model_scale_resistance_n(study.cases[args.case_id], ice_class=args.ice_class,
+    case = _study_case(load_study(args.study_file), args.case_id, "CASE", args.study_file)
+    r = model_scale_resistance_n(case, ice_class=args.ice_class,
                                  brash_thickness_m=args.brash_thickness_m)
     print(f"R_CH full scale: {r.full_scale_n / 1e3:.1f} kN; model scale (/ {r.scale_factor:g}^3): "
           f"{r.model_scale_n:.3f} N")

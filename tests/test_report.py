@@ -4,7 +4,6 @@ and loading cleanly in headless Chromium (no console message, every image decode
 
 from __future__ import annotations
 
-import ast
 import base64
 import os
 import re
@@ -113,33 +112,10 @@ def test_report_number_formatting():
 
 
 # ---------------------------------------------------------------- the report only formats
+# (that it imports no physics and not the config: tests/test_layering.py)
 # The packages whose work is done before the summary: physics, and the study config.
 UPSTREAM = ("solver.ship", "solver.dem", "solver.ice", "solver.flow", "solver.simulate",
             "solver.config")
-
-
-def _imported_modules(path, package: str) -> set[str]:
-    """Every module a file imports (relative imports resolved against `package`), and for
-    `from X import Y` also X.Y, since Y may be a module."""
-    names = set()
-    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
-        if isinstance(node, ast.Import):
-            names.update(alias.name for alias in node.names)
-        elif isinstance(node, ast.ImportFrom):
-            base = package.rsplit(".", node.level - 1)[0] if node.level else ""
-            module = ".".join(part for part in (base, node.module) if part)
-            names.add(module)
-            names.update(f"{module}.{alias.name}" for alias in node.names)
-    return names
-
-
-def test_report_imports_no_physics_and_not_the_config():
-    files = sorted((ROOT / "solver" / "report").glob("*.py"))
-    assert {f.name for f in files} >= {"__init__.py", "report.py", "figures.py"}
-    for path in files:
-        bad = sorted(name for name in _imported_modules(path, "solver.report")
-                     if any(name == up or name.startswith(f"{up}.") for up in UPSTREAM))
-        assert not bad, f"{path.name} imports {bad}"
 
 
 def test_report_renders_from_the_summary_and_case_files_alone(report, tmp_path):

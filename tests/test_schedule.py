@@ -1,5 +1,5 @@
 """The jobs' work estimate (the workflow's priorities): it must rank the study's cases by
-what they cost, which the fresh-clone study runs measured (README)."""
+what they cost, which the fresh-clone study runs measured (docs/performance.md)."""
 
 from solver.config import load_study
 from solver.schedule import work_estimate

@@ -1,5 +1,5 @@
 """The far field's cut-off, on the DEM's device: which floes the ship is far enough from to
-hold still (see FloeDEM.freeze_far_field and the case's dem.freeze_* settings)."""
+hold still (see Stepper.freeze_far_field and the case's dem.freeze_* settings)."""
 
 from __future__ import annotations
 
@@ -53,6 +53,6 @@ def freeze_far_field(
 def apply_frozen(target: wp.array(dtype=wp.int32), frozen: wp.array(dtype=wp.int32),
                  awake: wp.array(dtype=wp.int32), v: wp.array(dtype=wp.vec3d),
                  w: wp.array(dtype=wp.vec3d)):
-    """Frozen = `target` (FloeDEM.freeze and release, from a host mask)."""
+    """Frozen = `target` (Stepper.freeze and release, from a host mask)."""
     i = wp.tid()
     set_frozen(i, target[i], frozen, awake, v, w)

@@ -66,7 +66,7 @@ class Loads:
     torque: wp.array(dtype=wp.vec3d)            # about the floe's centre, N m
     elastic_energy: wp.array(dtype=wp.float64)  # J: half of each floe pair's, all of a body contact's
     body_power: wp.array(dtype=wp.float64)      # contact forces . the bodies' velocity, W
-    max_depth: wp.array(dtype=wp.float64)       # deepest geometric overlap, m (see FloeDEM.check)
+    max_depth: wp.array(dtype=wp.float64)       # deepest geometric overlap, m (see Diagnostics.check)
     n_contacts: wp.array(dtype=wp.int32)
     # The dissipative parts (drag, damping, slip), for the energy books (see `integrate`).
     loss_force: wp.array(dtype=wp.vec3d)        # N

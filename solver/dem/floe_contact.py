@@ -228,7 +228,7 @@ def add_floe_contacts(load: Load, i: int, floe: Floe, floes: Floes, grid: wp.uin
         # or pushed under, whose simplified geometry meets all at once) would fire its
         # spring at full depth. Its start depth beyond that is taken as an offset d0 that
         # shrinks with the depth and at OVERLAP_RECOVERY_M_S, so the pair is eased apart
-        # instead of thrown (a numerical shortcut, rare: see the README's model section).
+        # instead of thrown (a numerical shortcut, rare: see docs/model.md).
         if up_prev == -1:
             closing = dt * wp.float64(2.0) * (wp.length(floes.v[b] - floes.v[a])
                                               + wp.length(floes.w[a]) * floes.radius[a]

@@ -1,6 +1,6 @@
 """The water flow felt by the floes: the flow the moving hull pushes aside (double-body
 source panels, solver.flow.panels) plus the propeller slipstream (solver.flow.jet).
-`FlowModel` evaluates both at the floes on the DEM's device (solver.flow.kernels)."""
+`FlowModel` evaluates both at the floes on the DEM's device (kernel `floe_flow`, model.py)."""
 
 from .model import FlowModel
 
