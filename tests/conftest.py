@@ -1,8 +1,9 @@
-"""Shared helpers: cases built through the real config path, and independent geometry
-checks with shapely (not the injector's own overlap code)."""
+"""Shared helpers: cases built through the real config path, independent geometry checks
+with shapely (not the injector's own overlap code), and hull meshes with their file writers."""
 
 from __future__ import annotations
 
+import struct
 import subprocess
 import sys
 from pathlib import Path
@@ -112,3 +113,54 @@ def prism_mesh(polygon_xy, z0, z1):
 def box_mesh(lo, hi):
     (x0, y0, z0), (x1, y1, z1) = lo, hi
     return prism_mesh([[x0, y0], [x1, y0], [x1, y1], [x0, y1]], z0, z1)
+
+
+def parametric_hull_surface(case: dict) -> tuple[np.ndarray, np.ndarray]:
+    """The case's parametric hull mesh as a user would export it: a closed surface with
+    shared corners. The solver's own mesh keeps port and starboard apart, so where the two
+    sides meet (keel and stem, y = 0) it has zero-area seam triangles and, at the forefoot,
+    a pair of coincident triangles facing each other; neither holds volume, and a user's
+    file has neither, so both are dropped."""
+    import trimesh
+    from trimesh import grouping
+
+    from solver.ship.build import hull_mesh
+
+    v, t = hull_mesh(case["ship"], case["water"]["density_kg_m3"])
+    mesh = trimesh.Trimesh(v, t, process=False)
+    mesh.merge_vertices()
+    mesh.update_faces(mesh.nondegenerate_faces())
+    keep = np.ones(len(mesh.faces), bool)
+    keep[np.ravel(grouping.group_rows(np.sort(mesh.faces, axis=1), require_count=2))] = False
+    mesh.update_faces(keep)
+    mesh.remove_unreferenced_vertices()
+    return np.array(mesh.vertices), np.array(mesh.faces)
+
+
+def write_stl_binary(path, v, t):
+    with open(path, "wb") as f:
+        f.write(b"\0" * 80 + struct.pack("<I", len(t)))
+        for tri in t:
+            f.write(struct.pack("<3f", 0, 0, 0) + v[tri].astype("<f4").tobytes() + b"\0\0")
+
+
+def write_stl_ascii(path, v, t):
+    lines = ["solid hull"]
+    for tri in t:
+        lines += ["facet normal 0 0 0", "outer loop"]
+        lines += [f"vertex {x!r} {y!r} {z!r}" for x, y, z in v[tri].tolist()]
+        lines += ["endloop", "endfacet"]
+    path.write_text("\n".join(lines + ["endsolid hull"]))
+
+
+def write_obj(path, v, t):
+    path.write_text("\n".join([f"v {x!r} {y!r} {z!r}" for x, y, z in v.tolist()] +
+                              [f"f {a + 1} {b + 1} {c + 1}" for a, b, c in t]))
+
+
+def write_ply(path, v, t):
+    header = ["ply", "format ascii 1.0", f"element vertex {len(v)}", "property double x",
+              "property double y", "property double z", f"element face {len(t)}",
+              "property list uchar int vertex_indices", "end_header"]
+    path.write_text("\n".join(header + [f"{x!r} {y!r} {z!r}" for x, y, z in v.tolist()]
+                              + [f"3 {a} {b} {c}" for a, b, c in t]) + "\n")

@@ -11,13 +11,15 @@ from __future__ import annotations
 import dataclasses
 from functools import lru_cache
 
+import fast_simplification
 import numpy as np
+from trimesh import intersections
 
 from ..errors import CaseError
 from .estimate import estimate_coefficients
 from .hull import HullForm
 from .hydrostatics import hydrostatics
-from .mesh_io import read_mesh
+from .mesh_io import check_waterline, read_mesh
 from .mmg import MMGShip
 from .open_water import WageningenB
 from .ship import Ship
@@ -31,10 +33,36 @@ def _parametric_hull(lpp, lwl, beam, draught, displacement, stem, waterline):
     return form, form.mesh()
 
 
+def user_hull(ship_cfg: dict) -> tuple[np.ndarray, np.ndarray]:
+    """The case's hull mesh file, checked (solver.ship.mesh_io) and cut by the case's
+    waterline in closed loops."""
+    v, t = read_mesh(ship_cfg["hull_mesh"])
+    check_waterline(v, t, ship_cfg["draught_m"], ship_cfg["hull_mesh"])
+    return v, t
+
+
+def parametric_panel_count(n_length: int, n_girth: int) -> int:
+    """Triangles of the parametric hull's panel mesh (panel_mesh): n_length + 1 stations by
+    2 n_girth + 1 waterlines and the design waterline, two triangles a quad on both sides,
+    the transom, the keel and stem seams and the deck."""
+    return 4 * ((n_length + 1) * (2 * n_girth + 2) - 1)
+
+
 def panel_mesh(ship_cfg: dict, rho: float, n_length: int, n_girth: int):
-    """A coarse hull mesh for the flow panels (hull frame); a user's mesh as it is."""
+    """A coarse hull mesh for the flow panels (hull frame).
+
+    A user's mesh is simplified (quadric decimation, fast-simplification) to the parametric
+    panel mesh's triangle count, so the panel solve costs what the parametric hull's does
+    whatever the file's resolution; then cut at the waterline, so that the panels end on
+    it as the parametric hull's do (the panels keep the triangles below it, solver.flow.panels)."""
     if ship_cfg["hull_mesh"]:
-        return read_mesh(ship_cfg["hull_mesh"])
+        v, t = user_hull(ship_cfg)
+        target = parametric_panel_count(n_length, n_girth)
+        if len(t) > target:
+            v, t = fast_simplification.simplify(v, t, target_count=target)
+        v, t = intersections.slice_faces_plane(v, t, plane_normal=[0.0, 0.0, -1.0],
+                                               plane_origin=[0.0, 0.0, ship_cfg["draught_m"]])[:2]
+        return np.asarray(v, float), np.asarray(t, np.int32)
     form, _ = _parametric_hull(ship_cfg["lpp_m"], ship_cfg["lwl_m"], ship_cfg["beam_m"],
                                ship_cfg["draught_m"], ship_cfg["mass_kg"] / rho,
                                ship_cfg["stem_angle_deg"], ship_cfg["waterline_angle_deg"])
@@ -44,9 +72,10 @@ def panel_mesh(ship_cfg: dict, rho: float, n_length: int, n_girth: int):
 
 
 def hull_mesh(ship_cfg: dict, rho: float):
-    """(vertices, triangles) in the hull frame (x from AP, y port, z from keel)."""
+    """(vertices, triangles) in the hull frame (x from AP, y port, z from keel); a user's
+    mesh at its full resolution (the DEM's contact surface)."""
     if ship_cfg["hull_mesh"]:
-        return read_mesh(ship_cfg["hull_mesh"])
+        return user_hull(ship_cfg)
     _, (v, t) = _parametric_hull(ship_cfg["lpp_m"], ship_cfg["lwl_m"], ship_cfg["beam_m"],
                                  ship_cfg["draught_m"], ship_cfg["mass_kg"] / rho,
                                  ship_cfg["stem_angle_deg"], ship_cfg["waterline_angle_deg"])
