@@ -145,7 +145,7 @@ $defs:
         minimum: 2
         maximum: 50
         default: 10
-        description: Hull panel rows from keel to deck, about half of them below the waterline.
+        description: Hull panel rows in girth, from keel to deck, of the flow panels.
       update_interval_s:
         type: number
         exclusiveMinimum: 0
@@ -451,8 +451,11 @@ $defs:
         type: [string, "null"]
         default: null
         description: >
-          A user's closed hull mesh (STL or OBJ, metres, x forward from the aft
-          perpendicular, y to port, z up from the keel) in place of the parametric hull.
+          A user's hull mesh (STL, OBJ, PLY or OFF; metres, x forward from the aft
+          perpendicular, y to port, z up from the keel) in place of the parametric hull:
+          closed, consistently wound, with a closed waterline at the draught. The DEM meets
+          it as it is; the flow panels are a simplification of it to the parametric hull's
+          panel count.
       stem_angle_deg: {type: number, minimum: 15, maximum: 90, default: 60}
       waterline_angle_deg: {type: number, minimum: 10, maximum: 60, default: 30}
       vertical_damping_ratio:
