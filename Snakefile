@@ -19,6 +19,6 @@ include: "workflow/rules/simulate.smk"
 
 
 rule all:
+    default_target: True
     input:
         f"reports/{STUDY_NAME}.html",
-    default_target: True

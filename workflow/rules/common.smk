@@ -72,8 +72,9 @@ def openwater_run(wildcards):
 PUBLISHED_FIGURES = os.path.join(workflow.basedir, "data", "reference", "published.yaml")
 
 
-SWEPT = sorted({p for sweep in (config.get("sweeps") or {}).values()
-                for p in (sweep.get("parameters") or {})})
+SWEPT = sorted(
+    {p for sweep in (config.get("sweeps") or {}).values() for p in (sweep.get("parameters") or {})}
+)
 
 
 # Where there is an NVIDIA GPU, each simulate job takes it whole ("gpu" resource 1, and the

@@ -2,9 +2,9 @@ rule warm_kernels:
     """Compile Warp's kernels once, so parallel simulate jobs share a filled cache."""
     output:
         touch("results/{study}/.warp-kernels-warm"),
-    priority: 100  # above every case's (0-100 by work), so it compiles beside the injects
     log:
         "results/{study}/logs/warm_kernels.log",
+    priority: 100  # above every case's (0-100 by work), so it compiles beside the injects
     script:
         "../scripts/warm_kernels.py"
 
@@ -16,17 +16,17 @@ rule simulate:
         warm="results/{study}/.warp-kernels-warm",
     output:
         "results/{study}/{case}/run.nc",
-    params:
-        case=run_params,
-    resources:
-        gpu=GPU_PER_SIMULATE,
-        runtime=60,
-        mem_mb=4000,
-    priority: work_priority
     log:
         "results/{study}/logs/simulate/{case}.log",
     benchmark:
         "results/{study}/benchmarks/simulate/{case}.tsv"
+    priority: work_priority
+    resources:
+        gpu=GPU_PER_SIMULATE,
+        runtime=60,
+        mem_mb=4000,
+    params:
+        case=run_params,
     script:
         "../scripts/simulate.py"
 
@@ -51,11 +51,11 @@ rule collect:
     output:
         nc="results/{study}/summary.nc",
         csv="results/{study}/summary.csv",
+    log:
+        "results/{study}/logs/collect.log",
     params:
         swept=SWEPT,
         study=config,  # the summary carries the study's parts, text and config for the report
-    log:
-        "results/{study}/logs/collect.log",
     script:
         "../scripts/collect.py"
 
