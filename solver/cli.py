@@ -132,6 +132,13 @@ def _fsicr(args) -> None:
         print(f"{key}: {value:.6g}" if isinstance(value, float) else f"{key}: {value}")
 
 
+def _verb(verbs, name: str, run, summary: str, description: str, epilog: str | None = None):
+    """A verb's parser, which runs `run(args)`."""
+    p = verbs.add_parser(name, help=summary, description=description, epilog=epilog)
+    p.set_defaults(run=run)
+    return p
+
+
 def parser() -> argparse.ArgumentParser:
     top = argparse.ArgumentParser(
         prog="python -m solver",
@@ -139,50 +146,40 @@ def parser() -> argparse.ArgumentParser:
                     "NetCDF file, so the library runs without Snakemake.",
         epilog=CASE_HELP)
     verbs = top.add_subparsers(dest="verb", required=True, metavar="VERB")
-    p = verbs.add_parser("inject", help="generate a case's ice field (ice.nc)",
-                         description="Fill the case's region with non-overlapping floes to the "
-                                     "target concentration and write the field as NetCDF.",
-                         epilog=CASE_HELP)
+    p = _verb(verbs, "inject", _inject, "generate a case's ice field (ice.nc)",
+              "Fill the case's region with non-overlapping floes to the target concentration "
+              "and write the field as NetCDF.", CASE_HELP)
     _case_args(p)
-    p.set_defaults(run=_inject)
-    p = verbs.add_parser("simulate", help="run a case's manoeuvre (run.nc)",
-                         description="Run the coupled ship-ice solver for one case and write "
-                                     "its time histories and floe snapshots as NetCDF.",
-                         epilog=CASE_HELP)
+    p = _verb(verbs, "simulate", _simulate, "run a case's manoeuvre (run.nc)",
+              "Run the coupled ship-ice solver for one case and write its time histories and "
+              "floe snapshots as NetCDF.", CASE_HELP)
     _case_args(p)
     p.add_argument("--ice", metavar="ICE.nc", help="the case's ice field (from `inject`)")
     p.add_argument("--device", choices=["cpu", "cuda:0"], help="override the case's dem.device")
-    p.set_defaults(run=_simulate)
-    p = verbs.add_parser("warm-kernels", help="compile the Warp kernels once",
-                         description="Fill Warp's kernel cache with a tiny coupled run, so "
-                                     "parallel jobs do not compile at the same time.")
+    p = _verb(verbs, "warm-kernels", _warm_kernels, "compile the Warp kernels once",
+              "Fill Warp's kernel cache with a tiny coupled run, so parallel jobs do not "
+              "compile at the same time.")
     p.add_argument("--device", choices=["cpu", "cuda:0"])
-    p.set_defaults(run=_warm_kernels)
-    p = verbs.add_parser("cases", help="list a study's cases, or print one in full",
-                         description="List the case ids of a study config (with the published "
-                                     "case each reproduces), or print one case in full.")
+    p = _verb(verbs, "cases", _cases, "list a study's cases, or print one in full",
+              "List the case ids of a study config (with the published case each reproduces), "
+              "or print one case in full.")
     p.add_argument("study_file", metavar="STUDY.yaml", help="study config")
     p.add_argument("--show", metavar="ID", help="print this case, defaults filled, as YAML")
-    p.set_defaults(run=_cases)
-    p = verbs.add_parser("calibrate-ship", help="calibrate the ship to the open-water turn",
-                         description="Fit the propeller pitch ratio to the self-propulsion point "
-                                     "and the rudder area and X'_vr to the open-water turn's "
-                                     "tactical diameter and steady speed (solver.ship.calibrate); "
-                                     "prints the values for the schema's defaults.")
+    p = _verb(verbs, "calibrate-ship", _calibrate_ship, "calibrate the ship to the open-water turn",
+              "Fit the propeller pitch ratio to the self-propulsion point and the rudder area and "
+              "X'_vr to the open-water turn's tactical diameter and steady speed "
+              "(solver.ship.calibrate); prints the values for the schema's defaults.")
     p.add_argument("--study", default="configs/paper.yaml", metavar="STUDY.yaml")
     p.add_argument("--case", default="V2", dest="case_id", metavar="ID")
-    p.set_defaults(run=_calibrate_ship)
-    p = verbs.add_parser("fsicr", help="the FSICR brash-channel resistance R_CH of a case's ship",
-                         description="R_CH of the Finnish-Swedish Ice Class Rules (section 3.2.2) "
-                                     "for the case's parametric hull at full scale, H_M = floe "
-                                     "thickness x scale factor, and / lambda^3 at model scale "
-                                     "(solver.ship.fsicr, docs/fsicr.md); prints the inputs.")
+    p = _verb(verbs, "fsicr", _fsicr, "the FSICR brash-channel resistance R_CH of a case's ship",
+              "R_CH of the Finnish-Swedish Ice Class Rules (section 3.2.2) for the case's "
+              "parametric hull at full scale, H_M = floe thickness x scale factor, and / lambda^3 "
+              "at model scale (solver.ship.fsicr, docs/fsicr.md); prints the inputs.")
     p.add_argument("study_file", metavar="STUDY.yaml", help="study config")
     p.add_argument("case_id", metavar="CASE", help="case id within the study (e.g. V1)")
     p.add_argument("--ice-class", default="IA", help="IA Super, IA (default), IB or IC")
     p.add_argument("--brash-thickness-m", type=float, metavar="H_M",
                    help="full-scale H_M in m instead of the case's floe thickness x scale factor")
-    p.set_defaults(run=_fsicr)
     return top
 
 
