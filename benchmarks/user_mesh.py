@@ -4,9 +4,9 @@
         [--case rudder-35deg] [--duration 1]
 
 The parametric hull's own fine mesh (HullForm's default 121 x 41 grid, about 20 000
-triangles) is written as a binary STL, as a user would export it (tests/conftest.py,
-parametric_hull_surface), and given to the case as `ship.hull_mesh`; panel_mesh simplifies
-it for the flow panels.
+triangles) is written as a binary STL, as a user would export it (solver.ship.build's
+parametric_hull_surface, written by trimesh), and given to the case as `ship.hull_mesh`;
+panel_mesh simplifies it for the flow panels.
 
 Velocities: the hull's disturbance flow (solver.flow.panels.HullPanels, every source
 summed) for a surge, sway and yaw motion (u, v, r) = (1 m/s, 0.3 m/s, 0.05 rad/s) at probe
@@ -40,11 +40,9 @@ from trimesh import Trimesh, intersections
 
 from solver.config import load_study
 from solver.flow.panels import HullPanels
-from solver.ship.build import panel_mesh
+from solver.ship.build import panel_mesh, parametric_hull_surface
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "tests"))
-from conftest import parametric_hull_surface, write_stl_binary  # noqa: E402
 
 OFFSETS_M = (0.05, 0.1, 0.2, 0.5, 1.0, 2.0)
 PROBE_DEPTH_M = 0.02
@@ -128,7 +126,7 @@ def main() -> None:
 
     v, t = parametric_hull_surface(case)
     stl = out / "parametric-hull.stl"
-    write_stl_binary(stl, v, t)
+    Trimesh(v, t, process=False).export(stl, file_type="stl")    # binary STL
     print(f"{stl}: {len(t)} triangles")
     points, offset = probe_points(v, t, ship["draught_m"])
     print(f"{len(points)} probes, {PROBE_DEPTH_M} m below the waterline, {OFFSETS_M[0]} to "

@@ -6,10 +6,11 @@ from importlib.resources import files
 
 import pytest
 import yaml
-from conftest import ROOT
 
 from solver.config import load_study, merge, study_from_config
 from solver.errors import CaseError
+
+from helpers.commands import ROOT
 
 PAPER = yaml.safe_load((ROOT / "configs" / "paper.yaml").read_text())
 

@@ -5,9 +5,10 @@ import math
 import numpy as np
 import pytest
 import warp as wp
-from conftest import box_mesh, prism_mesh
 
 from solver.dem import ContactSettings, DivergenceError, FloeDEM, WaterSettings
+
+from helpers.meshes import box_mesh, prism_mesh
 
 wp.config.quiet = True
 DEVICES = ["cpu"] + (["cuda:0"] if wp.is_cuda_available() else [])
@@ -369,10 +370,11 @@ def test_compaction_by_a_moving_wall_closes_the_energy_books():
 
 def test_dem_builds_from_a_case_and_its_ice_file(tmp_path):
     import xarray as xr
-    from conftest import make_case
 
     from solver.dem import dem_from_case
     from solver.ice import inject_case
+
+    from helpers.cases import make_case
 
     case = make_case(shape="triangle", side_m=0.4, concentration=0.3)
     inject_case(case, tmp_path / "ice.nc")

@@ -8,7 +8,6 @@ import copy
 import math
 
 import pytest
-from conftest import ROOT
 
 from solver.cli import main
 from solver.config import load_study
@@ -24,6 +23,8 @@ from solver.ship.fsicr import (
     model_scale_resistance_n,
     required_power_kw,
 )
+
+from helpers.commands import ROOT
 
 # Annex I, Table I-1 (TRAFICOM/68863/03.04.01.00/2021): every ship has L 150 m, T 9 m,
 # L_BOW 45 m, L_PAR 70 m, A_wf 500 m^2, phi2 30 deg, D_p 5 m and one propeller.
@@ -187,11 +188,12 @@ def test_report_row_beside_the_published_v1_values(tmp_path):
     """The report's V1 comparison gains the row "FSICR formula, this hull" with
     model_scale_resistance_n of the study's V1 case (the value itself, to 1e-12), as collect
     put it in the summary."""
-    import synthetic_runs as syn
     import xarray as xr
     import yaml
 
     import solver.report.report as report
+
+    from helpers import synthetic_runs as syn
 
     config = yaml.safe_load((ROOT / "configs" / "quick.yaml").read_text())
     summary_nc, _, cases, _ = syn.write_study(tmp_path, config)

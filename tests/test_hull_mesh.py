@@ -5,22 +5,21 @@ import copy
 
 import numpy as np
 import pytest
-from conftest import (
-    box_mesh,
-    parametric_hull_surface,
-    prism_mesh,
-    write_obj,
-    write_ply,
-    write_stl_ascii,
-    write_stl_binary,
-)
 
 from solver.config import load_study
 from solver.errors import CaseError
 from solver.flow.panels import submerged_panels
-from solver.ship.build import hull_mesh, panel_mesh, parametric_panel_count, ship_from_case
+from solver.ship.build import (
+    hull_mesh,
+    panel_mesh,
+    parametric_hull_surface,
+    parametric_panel_count,
+    ship_from_case,
+)
 from solver.ship.hydrostatics import hydrostatics
 from solver.ship.mesh_io import read_mesh
+
+from helpers.meshes import box_mesh, prism_mesh, write_obj, write_ply, write_stl_ascii, write_stl_binary
 
 L, B, D, T = 7.0, 1.2, 0.8, 0.45
 

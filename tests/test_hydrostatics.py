@@ -1,9 +1,10 @@
 """Mesh hydrostatics against a box hull's closed forms (user mesh files: test_hull_mesh.py)."""
 
 import pytest
-from conftest import box_mesh, prism_mesh
 
 from solver.ship.hydrostatics import hydrostatics
+
+from helpers.meshes import box_mesh, prism_mesh
 
 L, B, D, T = 7.0, 1.2, 0.8, 0.45
 

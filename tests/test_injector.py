@@ -11,17 +11,11 @@ import numpy as np
 import pytest
 import shapely
 import xarray as xr
-from conftest import (
-    CHANNEL,
-    FIELD,
-    floe_polygons,
-    make_case,
-    outline_concentration,
-    overlapping_pairs,
-    region_polygon,
-)
 
 from solver.ice import field_seed, inject_case
+
+from helpers.cases import CHANNEL, FIELD, make_case
+from helpers.outlines import floe_polygons, outline_concentration, overlapping_pairs, region_polygon
 
 TOL = 0.005  # concentration tolerance: 0.5 percentage points
 SHAPES = [dict(shape="circle", side_m=None, diameter_m=0.3),

@@ -9,10 +9,8 @@ import math
 import numpy as np
 import pandas as pd
 import pytest
-import synthetic_runs as syn
 import xarray as xr
 import yaml
-from conftest import ROOT
 
 from solver.config import load_study, study_from_config
 from solver.post import (
@@ -26,6 +24,9 @@ from solver.post import (
     write_metrics,
 )
 from solver.post.metrics import METRICS
+
+from helpers import synthetic_runs as syn
+from helpers.commands import ROOT
 
 D, U, LAM = 37.239, 0.841, 29.508
 

@@ -3,7 +3,9 @@ allowed, and no file left behind."""
 
 import pytest
 import yaml
-from conftest import CHANNEL, FIELD, run_solver
+
+from helpers.cases import CHANNEL, FIELD
+from helpers.commands import run_solver
 
 BASE_ICE = {"shape": "square", "side_m": 0.4, "thickness_m": 0.05, "concentration": 0.1,
             "region": FIELD}

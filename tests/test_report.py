@@ -14,12 +14,13 @@ from html.parser import HTMLParser
 
 import numpy as np
 import pytest
-import synthetic_runs as syn
 import yaml
-from conftest import ROOT
 
 import solver.report.report as report_module
 from solver.report import render_report
+
+from helpers import synthetic_runs as syn
+from helpers.commands import ROOT
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 PUBLISHED = ROOT / "data" / "reference" / "published.yaml"

@@ -1,6 +1,6 @@
 """The study through a real SLURM cluster: profiles/slurm, the SLURM executor plugin,
 sbatch, and jobs run by slurmd on a single-node cluster started on this machine
-(tests/slurm_cluster.py). Where that cluster cannot be started, the cluster tests are
+(tests/helpers/slurm_cluster.py). Where that cluster cannot be started, the cluster tests are
 skipped with the reason, except under CI (CI=true), where they fail."""
 
 from __future__ import annotations
@@ -16,10 +16,11 @@ from pathlib import Path
 import pytest
 import xarray as xr
 import yaml
-from conftest import ROOT
-from slurm_cluster import ClusterUnavailable, SlurmCluster, in_ci, running_daemons
 
 from solver.config import load_study
+
+from helpers.commands import ROOT
+from helpers.slurm_cluster import ClusterUnavailable, SlurmCluster, in_ci, running_daemons
 
 QUICK = ROOT / "configs" / "quick.yaml"
 PROFILE = ROOT / "profiles" / "slurm"

@@ -2,9 +2,10 @@
 
 import xarray as xr
 import yaml
-from conftest import ROOT, run_snakemake
 
 from solver.config import load_study
+
+from helpers.commands import ROOT, run_snakemake
 
 QUICK = ROOT / "configs" / "quick.yaml"
 

@@ -13,7 +13,8 @@ from functools import lru_cache
 
 import fast_simplification
 import numpy as np
-from trimesh import intersections
+import trimesh
+from trimesh import grouping, intersections
 
 from ..errors import CaseError
 from .estimate import estimate_coefficients
@@ -80,6 +81,23 @@ def hull_mesh(ship_cfg: dict, rho: float):
                                  ship_cfg["draught_m"], ship_cfg["mass_kg"] / rho,
                                  ship_cfg["stem_angle_deg"], ship_cfg["waterline_angle_deg"])
     return v.copy(), t.copy()
+
+
+def parametric_hull_surface(case: dict) -> tuple[np.ndarray, np.ndarray]:
+    """The case's parametric hull mesh as a user would export it: a closed surface with
+    shared corners (hull frame, m). The solver's own mesh keeps port and starboard apart, so
+    where the two sides meet (keel and stem, y = 0) it has zero-area seam triangles and, at
+    the forefoot, a pair of coincident triangles facing each other; neither holds volume,
+    and a user's file has neither, so both are dropped."""
+    v, t = hull_mesh(case["ship"], case["water"]["density_kg_m3"])
+    mesh = trimesh.Trimesh(v, t, process=False)
+    mesh.merge_vertices()
+    mesh.update_faces(mesh.nondegenerate_faces())
+    keep = np.ones(len(mesh.faces), bool)
+    keep[np.ravel(grouping.group_rows(np.sort(mesh.faces, axis=1), require_count=2))] = False
+    mesh.update_faces(keep)
+    mesh.remove_unreferenced_vertices()
+    return np.array(mesh.vertices), np.array(mesh.faces)
 
 
 def mmg_from_case(case: dict, hydro, design_speed: float) -> MMGShip:

@@ -1,4 +1,4 @@
-"""A throw-away single-node SLURM cluster on this machine, for tests/test_slurm.py.
+"""A throw-away single-node SLURM cluster on this machine, for tests/workflow/test_slurm.py.
 
 Debian's own packages (slurmctld, slurmd, slurm-client, munge; installed with apt-get when
 missing), one node called `localhost` with this machine's CPUs and a pretend GPU, two
@@ -32,7 +32,7 @@ COMMANDS = ("slurmctld", "slurmd", "sbatch", "squeue", "scancel", "scontrol", "s
             "munged", "munge", "unmunge")
 SLURM_CONF = Path("/etc/slurm/slurm.conf")
 GRES_CONF = Path("/etc/slurm/gres.conf")
-MARKER = "# Written by brash-turn's tests/slurm_cluster.py: a throw-away test cluster."
+MARKER = "# Written by brash-turn's tests/helpers/slurm_cluster.py: a throw-away test cluster."
 CLUSTER_NAME = "brashturntest"
 PORTS = (6817, 6818)                      # slurmctld, slurmd (SLURM's defaults)
 # What must not be running after the tests (and must not be running before them either:
