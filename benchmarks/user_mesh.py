@@ -46,7 +46,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 OFFSETS_M = (0.05, 0.1, 0.2, 0.5, 1.0, 2.0)
 PROBE_DEPTH_M = 0.02
-MOTION = (1.0, 0.3, 0.05)       # u (m/s), v (m/s), r (rad/s), as tests/test_flow.py
+MOTION = (1.0, 0.3, 0.05)       # u (m/s), v (m/s), r (rad/s), as tests/flow/test_flow.py
 
 
 def probe_points(vertices, triangles, draught_m: float):

@@ -139,7 +139,7 @@ $defs:
         minimum: 8
         maximum: 200
         default: 80
-        description: Hull panels along the length (the flow's resolution; tests/test_flow.py).
+        description: Hull panels along the length (the flow's resolution; tests/flow/test_flow.py).
       panels_girth:
         type: integer
         minimum: 2

@@ -16,7 +16,7 @@ from .jet import far_wake
 from .panels import HullPanels, PanelTree
 
 # Treecode opening criterion: a node is expanded where its size is below this fraction of
-# the distance (velocity error below 0.6 % of the ship's speed at floe depth, tests/test_flow.py).
+# the distance (velocity error below 0.6 % of the ship's speed at floe depth, tests/flow/test_flow.py).
 OPENING = 0.4
 
 

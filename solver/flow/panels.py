@@ -23,7 +23,7 @@ flow is evaluated with each source spread uniformly over a ball of the panel's e
 disk radius, rho_j = sqrt(A_j / pi): outside the ball the field is the point source's
 (Gauss), inside it falls linearly to zero, at most sigma_j / 4. Then the flow 1 mm off the
 reference hull stays below 3.5 times the ship's speed (point sources: 1 800 times; see
-tests/test_flow.py); from a panel's size outwards nothing changes.
+tests/flow/test_flow.py); from a panel's size outwards nothing changes.
 """
 
 from __future__ import annotations

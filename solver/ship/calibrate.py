@@ -9,7 +9,7 @@ and rudder coefficients against V2 and the self-propulsion point).
    (Newton's method on the two, with finite-difference slopes).
 
 `python -m solver calibrate-ship` runs both and prints the values that the schema's
-defaults hold; tests/test_ship_calibration.py checks the defaults meet the targets.
+defaults hold; tests/ship/test_ship_model.py checks the defaults meet the targets.
 """
 
 from __future__ import annotations

@@ -7,7 +7,7 @@ TRAFICOM/68863/03.04.01.00/2021 (issued 1 July 2021, in force 5 July 2021), sect
 repository saadahmedrana/NLTL_v2, file
 MVP/2025_07_22_dfd3e559900bbd5d8782g/2025_07_22_dfd3e559900bbd5d8782g.mmd (commit
 c93b1ff6d21a0e6a8b9e4190712e8a20faea18bc); the OCR's transcription is confirmed by the
-rule's own Annex I sample ships (tests/test_fsicr.py). The 2017 rules that the study cites
+rule's own Annex I sample ships (tests/ship/test_fsicr.py). The 2017 rules that the study cites
 (TRAFI/494131/03.04.01.00/2016) could not be read: the 2021 text amends them, and it is
 not verified from a source that section 3.2.2 is unchanged between the two.
 
