@@ -1,4 +1,5 @@
-"""Session fixtures shared across topics, and the `slow` marker's hook (helpers: tests/helpers/)."""
+"""Session fixtures shared across topics and the hook that marks their users slow; the helpers
+are modules in tests/helpers/."""
 
 from __future__ import annotations
 
@@ -32,3 +33,14 @@ def quick_study(tmp_path_factory) -> Path:
     proc = run_snakemake(workdir, ROOT / "configs" / "quick.yaml")
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
     return workdir
+
+
+# Each takes tens of seconds to minutes once per session, so under -m "not slow" any one of
+# its users would pay for it: every test that uses one is slow.
+SLOW_FIXTURES = ("paper_fields", "quick_study")
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        if any(name in item.fixturenames for name in SLOW_FIXTURES):
+            item.add_marker(pytest.mark.slow)

@@ -81,6 +81,7 @@ def test_unknown_key_and_wrong_type(tmp_path):
     reject(tmp_path, {"thickness_m": "thick"}, "ice.thickness_m", "expected number")
 
 
+@pytest.mark.slow
 def test_region_errors(tmp_path):
     reject(tmp_path, {"region": {"kind": "channel", "width_m": 1.0, "start_x_m": 0.0}},
            "ice.region", "missing required key 'length_m'")

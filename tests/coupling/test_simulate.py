@@ -30,6 +30,7 @@ def far_floes_run(tmp_path_factory):
     return case, tmp / "run.nc"
 
 
+@pytest.mark.slow
 def test_far_floes_leave_the_open_water_turn_unchanged(far_floes_run):
     case, path = far_floes_run
     run = xr.load_dataset(path)
@@ -47,6 +48,7 @@ def test_far_floes_leave_the_open_water_turn_unchanged(far_floes_run):
     assert float(run.speed[-1]) == pytest.approx(float(np.hypot(tr["u"], tr["v"])[-1]), rel=1e-3)
 
 
+@pytest.mark.slow
 def test_run_file_round_trips_with_units_on_every_variable(far_floes_run, tmp_path):
     _, path = far_floes_run
     run = xr.load_dataset(path)
@@ -77,6 +79,7 @@ def _quick_tow(tmp_path, duration_s, snapshot_s, dem, channel_length_m=None):
     return case, simulate_case(case, ice, None, device="cpu")
 
 
+@pytest.mark.slow
 def test_a_tow_freezes_the_floes_its_stern_has_left_behind(tmp_path):
     """dem.freeze_behind_stern_m through the coupled loop: at every snapshot no more floes
     are frozen than lie behind the line (frozen floes stay put and the line only moves on),
@@ -98,6 +101,7 @@ def test_a_tow_freezes_the_floes_its_stern_has_left_behind(tmp_path):
     assert np.array_equal(y[-1][behind], y[-2][behind])
 
 
+@pytest.mark.slow
 def test_floes_far_from_the_hull_are_held_until_it_comes_back(tmp_path):
     """dem.freeze_beyond_hull_m through the coupled loop: a tow into a short channel whose
     far end starts beyond the distance. Floes ahead of the bow and still beyond it (by more

@@ -30,6 +30,7 @@ def test_hull_stem_striking_a_side_edge_gives_the_overlap_force(device):
     assert abs(fx[1]) < 1e-6 * 1000.0 * depth
 
 
+@pytest.mark.slow
 def test_compaction_by_a_moving_wall_closes_the_energy_books():
     """2 000 V1 floes (1000 N/m) in a 2 m channel, compacted by a wall at 0.05 m/s for 3 s.
 

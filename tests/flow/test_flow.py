@@ -138,6 +138,7 @@ def test_a_cached_hull_solve_is_the_solve(tmp_path, monkeypatch):
     assert not np.array_equal(moved.unit_strengths, first.unit_strengths)
 
 
+@pytest.mark.slow
 def test_the_hull_solve_rounds_the_same_whatever_blas_threads_the_process_set():
     """Same case, same result: numpy's LU on two BLAS threads rounds differently from one
     (checked here on the 2 208-panel sphere), and the cache would
@@ -184,6 +185,7 @@ def test_spreading_slipstream_keeps_its_momentum_flux():
         assert flux == pytest.approx(dv ** 2 * math.pi * r_inf ** 2, rel=0.01)
 
 
+@pytest.mark.slow
 def test_treecode_flow_at_the_floes_matches_the_direct_panel_sum():
     """The kernel's treecode (quadrupole expansions of far panel groups, opening 0.4) gives
     the floes' water velocity within 0.6 % of the ship's speed of the direct sum over all

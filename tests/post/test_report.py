@@ -56,6 +56,7 @@ class _Refs(HTMLParser):
             self.refs.append((tag, "external-resource", attrs.get("href") or attrs.get("src")))
 
 
+@pytest.mark.slow
 def test_report_is_self_contained(report):
     path, text, _, _ = report
     parser = _Refs()
@@ -80,6 +81,7 @@ def test_report_is_self_contained(report):
         assert data.startswith(PNG_MAGIC) and len(data) > 5000
 
 
+@pytest.mark.slow
 def test_report_has_every_section_and_the_published_comparison(report):
     _, text, files, config = report
     for anchor in ("overview", "validation", "group-cases", "group-shape", "group-modulus",
@@ -119,6 +121,7 @@ UPSTREAM = ("solver.ship", "solver.dem", "solver.ice", "solver.flow", "solver.si
             "solver.config")
 
 
+@pytest.mark.slow
 def test_report_renders_from_the_summary_and_case_files_alone(report, tmp_path):
     """No study config goes in: the study's name, description and parts come from summary.nc
     (an edit there shows), and a fresh interpreter renders without loading any upstream
@@ -210,6 +213,7 @@ def _chromium(binary, tmp_path, *args):
     return subprocess.run(cmd, capture_output=True, text=True, timeout=120)
 
 
+@pytest.mark.slow
 def test_report_loads_in_headless_chromium(report, chromium, tmp_path):
     path, text, _, _ = report
     n_imgs = text.count("<img ")

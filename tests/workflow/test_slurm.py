@@ -219,6 +219,7 @@ def dry_run_resources(tmp_path: Path, **settings: str) -> dict[str, dict[str, st
     return resources
 
 
+@pytest.mark.slow
 def test_profile_takes_partition_account_and_gpu_from_the_environment(tmp_path):
     """What a user fills in reaches every job; the GPU only the solver's (a dry run: no
     cluster needed)."""
@@ -245,6 +246,7 @@ def test_profile_takes_partition_account_and_gpu_from_the_environment(tmp_path):
         assert res.get("gres") == ("gpu:a100:1" if solver else None), (rule, res)
 
 
+@pytest.mark.slow
 def test_quick_study_through_slurm_equals_the_local_run(slurm_cluster, quick_study, tmp_path):
     """The quick study through sbatch and slurmd, every job in SLURM's records as the
     profile asked for it, and every NetCDF file (summary.nc included) identical to the
@@ -262,6 +264,7 @@ def test_quick_study_through_slurm_equals_the_local_run(slurm_cluster, quick_stu
     assert "quick/summary.nc" in compared or not HAS_COLLECT
 
 
+@pytest.mark.slow
 def test_gpu_setting_gives_the_solver_jobs_a_gpu(slurm_cluster, tmp_path):
     """BRASH_SLURM_GPU (and _GPU_PARTITION) reach sbatch for `warm_kernels` and
     `simulate` only, and their job steps see the GPU (the test cluster's pretend one).
@@ -320,6 +323,7 @@ def assert_failed_job_reported(proc, rule: str, log: str, error: str) -> None:
     assert "At least one job did not complete successfully" in out
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not HAS_SIMULATE, reason="the workflow has no `simulate` rule yet "
                     "(no `rule simulate` in workflow/rules/*.smk)")
 def test_diverging_case_fails_its_job_and_the_others_finish(slurm_cluster, tmp_path):
