@@ -3,7 +3,9 @@ allowed, and no file left behind."""
 
 import pytest
 import yaml
-from conftest import CHANNEL, FIELD, run_solver
+
+from helpers.cases import CHANNEL, FIELD
+from helpers.commands import run_solver
 
 BASE_ICE = {"shape": "square", "side_m": 0.4, "thickness_m": 0.05, "concentration": 0.1,
             "region": FIELD}
@@ -79,6 +81,7 @@ def test_unknown_key_and_wrong_type(tmp_path):
     reject(tmp_path, {"thickness_m": "thick"}, "ice.thickness_m", "expected number")
 
 
+@pytest.mark.slow
 def test_region_errors(tmp_path):
     reject(tmp_path, {"region": {"kind": "channel", "width_m": 1.0, "start_x_m": 0.0}},
            "ice.region", "missing required key 'length_m'")
