@@ -35,6 +35,8 @@ import math
 
 import numpy as np
 
+from ..constants import GRAVITY_M_S2
+
 
 @functools.cache
 def _restitution(law: str, factor: float) -> float:
@@ -117,9 +119,6 @@ def max_stiffness(model: str, k_floe: float, k_body: float, r_max_m: float,
     return k
 
 
-GRAVITY_M_S2 = 9.81
-
-
 def heave_omega(water_density_kg_m3, ice_density_kg_m3, thickness_m):
     """A floating floe's heave frequency sqrt(rho_w g / (rho_i h)) (rad/s): buoyancy
     rho_w g A per metre of heave over the mass rho_i A h (added mass left out)."""
@@ -148,6 +147,6 @@ def restitution_check(law: str, restitution: float) -> float:
     return _restitution(law, damping_factor(law, restitution))
 
 
-__all__ = ["GRAVITY_M_S2", "heave_omega", "damping_factor", "effective_modulus",
+__all__ = ["heave_omega", "damping_factor", "effective_modulus",
            "tangential_ratio", "time_step", "normal_stiffnesses", "max_stiffness",
            "hertz_reference_stiffness", "restitution_check"]

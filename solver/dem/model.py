@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 import warp as wp
 
+from ..constants import GRAVITY_M_S2
 from . import calibration
 from .contact_law import ContactLaw
 from .geometry import MAX_SIDES
@@ -17,8 +18,6 @@ from .water import Water
 # net force is below this fraction of its weight.
 REST_SPEED_M_S = 1e-6
 REST_FORCE_FRACTION = 1e-9
-
-GRAVITY = calibration.GRAVITY_M_S2
 
 
 @dataclass
@@ -86,7 +85,7 @@ def water_law(w: WaterSettings) -> Water:
     """The kernels' water constants from the settings."""
     s = Water()
     s.rho = w.density_kg_m3
-    s.g = GRAVITY
+    s.g = GRAVITY_M_S2
     s.c_form = w.form_drag
     s.c_skin = w.skin_drag
     s.c_vert = w.heave_drag
@@ -147,7 +146,7 @@ class FloeModel:
             # floe's omega_h, so no floe sleeps sooner than that)
             self.rest_speed_m_s = float(rest_speed_m_s)
             omega = float(self.heave_omega().min()) if n else 0.0
-            self.rest_force_fraction = omega * self.rest_speed_m_s / GRAVITY
+            self.rest_force_fraction = omega * self.rest_speed_m_s / GRAVITY_M_S2
 
     def floating_z(self) -> np.ndarray:
         """Each floe's centroid height (m) floating level at rest: h / 2 - h rho_i / rho_w."""

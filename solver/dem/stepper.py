@@ -8,12 +8,12 @@ import math
 import numpy as np
 import warp as wp
 
+from ..constants import GRAVITY_M_S2
 from .culling import check_sleep, classify_rates
 from .far_field import apply_frozen, freeze_far_field
 from .floe_arrays import Selection, struct_from
 from .forces import eval_floe_forces
 from .integrate import advance_mesh_body, integrate_floes
-from .model import GRAVITY
 
 # Fastest a floe or body may move for the culling margin (m/s): a few times the study's
 # 1.22 m/s approach speed.
@@ -283,7 +283,7 @@ class Stepper:
         margin = self.cull_margin_m()
         check_sleep(self.device, md.n, self._floes, self._loads, st.water_velocity,
                     self._awake_old, st.frozen, self.grid, float(2.0 * md.radius_max + margin),
-                    margin, md.rest_speed_m_s, md.rest_force_fraction, GRAVITY, bd.arrays,
+                    margin, md.rest_speed_m_s, md.rest_force_fraction, GRAVITY_M_S2, bd.arrays,
                     st.awake)
 
     # ---- freeze

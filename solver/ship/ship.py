@@ -29,10 +29,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..constants import GRAVITY_M_S2
 from .hydrostatics import Hydrostatics
 from .mmg import MMGShip, accelerations, loads
-
-GRAVITY = 9.80665
 
 STATE = ("x0", "y0", "heading", "u", "v", "r", "heave", "heave_rate", "pitch", "pitch_rate")
 
@@ -85,9 +84,9 @@ class Ship:
         rho, h, beam = self.rho_kg_m3, self.hydro, self.mmg.beam_m
         a33 = rho * math.pi * beam * h.waterplane_area_m2 / 8.0
         a55 = rho * math.pi * beam * h.waterplane_inertia_longitudinal_m4 / 8.0
-        c33 = rho * GRAVITY * h.waterplane_area_m2
+        c33 = rho * GRAVITY_M_S2 * h.waterplane_area_m2
         kg = self.kg_m
-        c55 = rho * GRAVITY * h.volume_m3 * h.gm_longitudinal_m(kg)
+        c55 = rho * GRAVITY_M_S2 * h.volume_m3 * h.gm_longitudinal_m(kg)
         m33, m55 = self.mass_kg + a33, self.pitch_inertia_kg_m2 + a55
         b33 = 2.0 * self.vertical_damping_ratio * math.sqrt(c33 * m33)
         b55 = 2.0 * self.vertical_damping_ratio * math.sqrt(c55 * m55)

@@ -43,7 +43,7 @@ import pytest
 import xarray as xr
 
 from solver.config import load_study
-from solver.dem.model import GRAVITY
+from solver.constants import GRAVITY_M_S2
 from solver.simulate import simulate_case
 
 TOW_SPEED = 0.3          # m/s
@@ -128,7 +128,7 @@ def test_ice_resistance_is_the_floes_water_drag(bow_run):
     resistance = float(run.ice_resistance[steady].mean())
     f_up = float(run.ice_force_z[steady].mean())   # on the ship, up: the stem pushes the floe down
     water, rho_i = case["water"], case["ice"]["density_kg_m3"]
-    rho, g = water["density_kg_m3"], GRAVITY
+    rho, g = water["density_kg_m3"], GRAVITY_M_S2
     area, radius = SIDE * SIDE, SIDE / math.sqrt(2.0)
     mass = rho_i * area * THICKNESS
     # the floe's vertical balance gives its mean submerged depth; valid while not fully under

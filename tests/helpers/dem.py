@@ -3,10 +3,11 @@
 
 import warp as wp
 
+from solver.constants import GRAVITY_M_S2
 from solver.dem import WaterSettings
 
 wp.config.quiet = True
 DEVICES = ["cpu"] + (["cuda:0"] if wp.is_cuda_available() else [])
 STILL = WaterSettings(form_drag=0.0, skin_drag=0.0, heave_drag=0.0)
-H, RHO_I, RHO_W, G = 0.05, 900.0, 997.0, 9.81
+H, RHO_I, RHO_W, G = 0.05, 900.0, 997.0, GRAVITY_M_S2
 Z_EQ = 0.5 * H - H * RHO_I / RHO_W  # centroid height of a floe floating level

@@ -8,10 +8,11 @@ import numpy as np
 import pytest
 
 from solver.config import load_study
+from solver.constants import GRAVITY_M_S2
 from solver.manoeuvre_metrics import turning_metrics
 from solver.ship.build import ship_from_case
 from solver.ship.manoeuvre import run_open_water
-from solver.ship.ship import GRAVITY, ShipState
+from solver.ship.ship import ShipState
 
 V2_TACTICAL_DIAMETER_M = 37.239     # STUDY.md, published
 V2_STEADY_SPEED_M_S = 0.841
@@ -76,9 +77,9 @@ def test_heave_and_pitch_settle_on_their_hydrostatic_springs(ship):
         s = ship.step(s, 0.005, 0.0, (0.0, 0.0, force, 0.0, moment - ship.x_flotation_m * force, 0.0),
                       rps=0.0)
     h = ship.hydro
-    assert s[6] == pytest.approx(force / (ship.rho_kg_m3 * GRAVITY * h.waterplane_area_m2), rel=1e-6)
+    assert s[6] == pytest.approx(force / (ship.rho_kg_m3 * GRAVITY_M_S2 * h.waterplane_area_m2), rel=1e-6)
     gm_l = h.gm_longitudinal_m(ship.kg_m)
-    assert s[8] == pytest.approx(moment / (ship.rho_kg_m3 * GRAVITY * h.volume_m3 * gm_l), rel=1e-6)
+    assert s[8] == pytest.approx(moment / (ship.rho_kg_m3 * GRAVITY_M_S2 * h.volume_m3 * gm_l), rel=1e-6)
 
 
 def test_a_user_mesh_replaces_the_hull(paper, tmp_path):
