@@ -151,7 +151,9 @@ $defs:
         exclusiveMinimum: 0
         maximum: 10
         default: 0.05
-        description: How often the flow at the floes is re-evaluated.
+        description: >
+          How often the flow at the floes is re-evaluated; rounded to a whole number of
+          coupling intervals (dem.ship_step_s, which must not be longer).
 
   output:
     type: object
@@ -164,13 +166,17 @@ $defs:
         exclusiveMinimum: 0
         maximum: 100
         default: 0.1
-        description: Time-history sampling interval (loads averaged over it).
+        description: >
+          Time-history sampling interval (loads averaged over it); rounded to a whole number
+          of coupling intervals (dem.ship_step_s, which must not be longer).
       snapshot_interval_s:
         type: number
         exclusiveMinimum: 0
         maximum: 10000
         default: 5.0
-        description: Interval of the floe-field snapshots.
+        description: >
+          Interval of the floe-field snapshots; rounded to a whole number of coupling
+          intervals (dem.ship_step_s, which must not be longer).
       progress_interval_s:
         type: number
         exclusiveMinimum: 0
@@ -575,9 +581,10 @@ $defs:
         maximum: 1
         default: null
         description: >
-          Explicit time step; null = time_step_safety / omega_max (contact or heave frequency).
-          The DEM takes an even number of steps per ship_step_s, so the step used is at most
-          half of ship_step_s.
+          Explicit time step, at most ship_step_s; null = time_step_safety / omega_max
+          (contact or heave frequency). The DEM takes an even number of steps per
+          ship_step_s, so the step used is rounded down to ship_step_s / (an even number),
+          at most half of ship_step_s.
       time_step_safety:
         type: number
         exclusiveMinimum: 0
@@ -638,7 +645,9 @@ $defs:
         default: 0.01
         description: >
           Coupling interval: the ship's equations are stepped (RK4) this often with the ice
-          loads averaged over the DEM steps in between; the hull moves every DEM step.
+          loads averaged over the DEM steps in between; the hull moves every DEM step. At
+          most output.interval_s, output.snapshot_interval_s and flow.update_interval_s,
+          which are counted in coupling intervals.
       device:
         enum: [auto, cpu, cuda]
         default: auto

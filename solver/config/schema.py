@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import copy
 import functools
+import math
+from numbers import Number
 from pathlib import Path
 
 import yaml
@@ -75,7 +77,31 @@ def _with_defaults(cls):
     return validators.extend(cls, {"properties": properties})
 
 
-_FillingValidator = _with_defaults(Draft202012Validator)
+def _is_finite_number(checker, instance) -> bool:
+    """JSON Schema's `number`, less NaN and +-inf (range checks never fail on NaN) and
+    integers too large for a float: every numeric key of the schema is checked here."""
+    if isinstance(instance, bool) or not isinstance(instance, Number):
+        return False
+    try:
+        return math.isfinite(instance)
+    except OverflowError:
+        return False
+
+
+def _finite(cls):
+    checker = cls.TYPE_CHECKER.redefine("number", _is_finite_number)
+    checker = checker.redefine("integer", lambda c, x: _is_finite_number(c, x) and
+                               cls.TYPE_CHECKER.is_type(x, "integer"))
+    return validators.extend(cls, type_checker=checker)
+
+
+_Validator = _finite(Draft202012Validator)
+_FillingValidator = _with_defaults(_Validator)
+
+
+def _is_non_finite(value) -> bool:
+    return isinstance(value, Number) and not isinstance(value, bool) and \
+        not _is_finite_number(None, value)
 
 
 def _path(prefix: str, parts) -> str:
@@ -85,16 +111,25 @@ def _path(prefix: str, parts) -> str:
     return out
 
 
+def _range(sch: dict, name: str) -> str:
+    """The allowed range a schema node states, e.g. `0 < thickness_m <= 20`, or ""."""
+    lo = (f"{sch['minimum']:g} <= " if "minimum" in sch else
+          f"{sch['exclusiveMinimum']:g} < " if "exclusiveMinimum" in sch else "")
+    hi = (f" <= {sch['maximum']:g}" if "maximum" in sch else
+          f" < {sch['exclusiveMaximum']:g}" if "exclusiveMaximum" in sch else "")
+    return f"{lo}{name}{hi}" if lo or hi else ""
+
+
 def _describe(error) -> str:
     """A one-line description of a jsonschema error, saying what is allowed."""
     sch, kind, value = error.schema, error.validator, error.instance
+    name = str(error.path[-1]) if error.path else "value"
     if kind in ("minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum"):
-        lo = (f"{sch['minimum']:g} <= " if "minimum" in sch else
-              f"{sch['exclusiveMinimum']:g} < " if "exclusiveMinimum" in sch else "")
-        hi = (f" <= {sch['maximum']:g}" if "maximum" in sch else
-              f" < {sch['exclusiveMaximum']:g}" if "exclusiveMaximum" in sch else "")
-        name = error.path[-1] if error.path else "value"
-        return f"{value!r} is out of range; allowed range {lo}{name}{hi}"
+        return f"{value!r} is out of range; allowed range {_range(sch, name)}"
+    if kind in ("type", "anyOf") and _is_non_finite(value):
+        allowed = _range(sch, name)
+        shown = f"{value:g}" if isinstance(value, float) else f"an integer of {len(str(abs(value)))} digits"
+        return f"{shown}: must be a finite number" + (f"; allowed range {allowed}" if allowed else "")
     if kind == "additionalProperties":
         extra = sorted(set(value) - set(sch.get("properties", {})))
         allowed = ", ".join(sch.get("properties", {})) or "none"
@@ -115,7 +150,7 @@ def _describe(error) -> str:
 def validate(instance: dict, schema: dict, prefix: str = "", fill_defaults: bool = False) -> dict:
     """Validate `instance` (filled with defaults in place if asked) or raise a CaseError
     for the first error, in document order."""
-    cls = _FillingValidator if fill_defaults else Draft202012Validator
+    cls = _FillingValidator if fill_defaults else _Validator
     error = best_match(cls(schema).iter_errors(instance))
     if error is not None:
         raise CaseError(_path(prefix, error.absolute_path), _describe(error))

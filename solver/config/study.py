@@ -6,7 +6,8 @@ and a field share no keys; any other value, including null, replaces.
 Overrides are checked at their own key path
 first, so an error names where it is written; the merged case is then validated whole,
 filled with the schema's defaults, and checked for what a schema cannot say (a channel
-needs a width, a floe must fit its region, ...).
+needs a width, a floe must fit its region, the field must be one the packing can reach,
+the DEM step must fit the coupling interval, ...).
 """
 
 from __future__ import annotations
@@ -79,9 +80,26 @@ def _fill(template: str, case: dict, where: str) -> str:
     return re.sub(r"\{([A-Za-z0-9_.]+)\}", value, template)
 
 
+def check_steps(case: dict) -> None:
+    """The DEM step within the coupling interval, and the coupling interval within every
+    interval counted in coupling intervals; a longer one would be clamped, not honoured."""
+    ship_step = case["dem"]["ship_step_s"]
+    time_step = case["dem"]["time_step_s"]
+    if time_step is not None and time_step > ship_step:
+        raise CaseError("dem.time_step_s", f"{time_step:g} is longer than the coupling interval; "
+                        f"allowed range 0 < time_step_s <= dem.ship_step_s ({ship_step:g})")
+    for section, key in (("output", "interval_s"), ("output", "snapshot_interval_s"),
+                         ("flow", "update_interval_s")):
+        if case[section][key] < ship_step:
+            raise CaseError("dem.ship_step_s", f"{ship_step:g} is longer than {section}.{key} "
+                            f"({case[section][key]:g}); allowed range 0 < ship_step_s <= "
+                            f"{section}.{key}")
+
+
 def check_case(case: dict, where: str = "") -> dict:
     """Checks beyond the schema; errors are prefixed with `where` (e.g. `cases.V1`)."""
     try:
+        check_steps(case)
         if case.get("ice") is not None:
             check_ice(case["ice"])
         if case["dem"].get("freeze_behind_stern_m") is not None and case["manoeuvre"]["mode"] != "tow":

@@ -29,6 +29,10 @@ RANDOM_COVER_LIMIT = {"circle": 0.45, "square": 0.40, "triangle": 0.35, "polygon
 MAX_COVER_STEP = 0.01
 # Floes start at least this fraction of their circumradius apart (never touching).
 CLEARANCE_FRACTION = 1e-4
+# Most floes a field may have: 1e6 is the largest field the DEM was measured at (about
+# 3e9 floe-steps/s on an H100, docs in ARCHITECTURE.md), 30 times the reference study's
+# largest (V1, 29 722 floes); above it a field would run for hours, or days on a CPU.
+MAX_FLOES = 1_000_000
 
 
 @dataclass
@@ -102,12 +106,17 @@ def _patch_area(region: Rect, patch: Rect | None) -> float:
     return cut.area_m2 if cut is not None else 0.0
 
 
+def _densest_scale(lattice, clearance_m: float) -> float:
+    """The smallest lattice scale: neighbours kept 4 clearances apart (room for the jitter)."""
+    return 1.0 + 4.0 * clearance_m / lattice.neighbour_m
+
+
 def _find_lattice(floes: FloeSet, n_target: int, theta0: float, rng, ice: dict):
     """Largest lattice scale with at least n_target sites; raises CaseError when none."""
     lattice = shape_lattice(floes.shape)
     offset = tuple(rng.uniform(0.0, 1.0, 2) * lattice.neighbour_m)
     free_area = floes.region.area_m2 - _patch_area(floes.region, floes.patch)
-    scale_min = 1.0 + 4.0 * floes.clearance_m / lattice.neighbour_m
+    scale_min = _densest_scale(lattice, floes.clearance_m)
     scale = max(scale_min, math.sqrt(lattice.cover(floes.shape.area_m2) * free_area /
                                      (max(n_target, 1) * floes.shape.area_m2)))
     while True:
@@ -123,8 +132,9 @@ def _find_lattice(floes: FloeSet, n_target: int, theta0: float, rng, ice: dict):
 
 
 def check_ice(ice: dict) -> tuple[FloeShape, Rect, Rect | None, str]:
-    """Checks that need no packing: shape and size, region, fit, cover granularity and the
-    random-placement limit. Returns the shape, region, patch and the packing method."""
+    """Checks that need no packing: shape and size, region, fit, cover granularity, the
+    floe count (MAX_FLOES), the random-placement limit and the densest lattice's cover.
+    Returns the shape, region, patch and the packing method."""
     shape = floe_shape(ice)
     check_region(ice["region"])
     check_patch(ice.get("ice_free_patch"))
@@ -132,6 +142,12 @@ def check_ice(ice: dict) -> tuple[FloeShape, Rect, Rect | None, str]:
     patch = patch_rect(ice.get("ice_free_patch"))
     _check_fits(ice, shape, region)
     target = ice["concentration"]
+    n_floes = round(target * region.area_m2 / shape.area_m2)
+    if n_floes > MAX_FLOES:
+        most = MAX_FLOES * shape.area_m2 / region.area_m2
+        raise CaseError("ice.concentration", f"{target:g} makes {n_floes} floes in this region, "
+                        f"more than the {MAX_FLOES} a field may have; allowed range 0.01 to "
+                        f"{most:.4g} (or larger floes, or a smaller region)")
     if shape.area_m2 / region.area_m2 > MAX_COVER_STEP:
         need = shape.area_m2 / MAX_COVER_STEP
         raise CaseError("ice.region", f"area {region.area_m2:g} m2 is too small to set the "
@@ -147,6 +163,17 @@ def check_ice(ice: dict) -> tuple[FloeShape, Rect, Rect | None, str]:
         raise CaseError("ice.concentration", f"{target:g} is above what random placement of "
                         f"{shape.kind}s reaches here; allowed range 0.01 to {limit:.4g} "
                         "(ice.packing.method: lattice packs denser)")
+    if method == "lattice":
+        # The densest lattice over the whole free area: an upper bound on what the packing
+        # reaches, which also loses the floes cut by the region's edges.
+        lattice = shape_lattice(shape)
+        scale = _densest_scale(lattice, CLEARANCE_FRACTION * shape.circumradius_m)
+        reach = lattice.cover(shape.area_m2) / scale ** 2 * free
+        if target > reach:
+            raise CaseError("ice.concentration", f"{target:g} is above what lattice packing of "
+                            f"{shape.kind}s can reach here (the densest lattice, less the "
+                            "ice-free patch); allowed range 0.01 to "
+                            f"{math.floor(reach * 1e4) / 1e4:g}")
     return shape, region, patch, method
 
 

@@ -86,6 +86,9 @@ def channel_resistance_terms(*, length_m: float, beam_m: float, draught_m: float
     cls = ice_class_name(ice_class)
     L, B, T = float(length_m), float(beam_m), float(draught_m)
     h_m = BRASH_THICKNESS_M[cls] if brash_thickness_m is None else float(brash_thickness_m)
+    if not (math.isfinite(h_m) and h_m > 0.0):  # H_F takes its square root
+        raise CaseError("brash_thickness_m", f"{h_m:g} is not a brash thickness; allowed range "
+                                             "0 < H_M (full scale, m), a finite number")
     rad = math.radians
     h_f = 0.26 + math.sqrt(h_m * B)
     psi = math.degrees(math.atan(math.tan(rad(phi2_deg)) / math.sin(rad(alpha_deg))))

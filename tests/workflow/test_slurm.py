@@ -329,10 +329,11 @@ def assert_failed_job_reported(proc, rule: str, log: str, error: str) -> None:
 def test_diverging_case_fails_its_job_and_the_others_finish(slurm_cluster, tmp_path):
     """The solver's divergence check stops a case whose time step is far above the
     stable one: its `simulate` job fails, and with --keep-going the other case's jobs
-    finish. The DEM step is at most half the coupling interval, so that goes up too
-    (`time_step_s` alone stays at the default interval's 0.005 s, which is stable)."""
+    finish. The DEM step must fit the coupling interval, and that the intervals it counts,
+    so those go up too."""
     config = quick_with_failing_case(
-        "unstable", {"dem": {"time_step_s": 0.5, "ship_step_s": 0.5}}, tmp_path)
+        "unstable", {"dem": {"time_step_s": 0.5, "ship_step_s": 0.5}, "output": {"interval_s": 0.5},
+                     "flow": {"update_interval_s": 0.5}}, tmp_path)
     work = tmp_path / "work"
     proc = snakemake(work, "--configfile", str(config), "--keep-going", *TEST_CLUSTER_ARGS)
     divergence = "not finite|runaway energy|interpenetration"

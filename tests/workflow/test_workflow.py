@@ -71,19 +71,22 @@ def test_bad_config_stops_before_any_job(tmp_path):
     assert not (tmp_path / "work" / "results").exists()
 
 
-def test_impossible_case_fails_its_job_and_leaves_no_file(tmp_path):
+def test_impossible_case_is_refused_before_any_job(tmp_path):
+    """The cheap feasibility bounds (solver.ice.injector.check_ice) run in the workflow's
+    config parsing: a concentration above the densest lattice stops `snakemake -n` too."""
     config = yaml.safe_load(QUICK.read_text())
-    config["cases"]["V1"]["ice"]["concentration"] = 0.99  # beyond the channel's lattice
+    config["cases"]["V1"]["ice"]["concentration"] = 1.0  # beyond the densest square lattice
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump(config))
     work = tmp_path / "work"
-    proc = run_snakemake(work, bad, "--keep-going", "results/quick/V1/ice.nc",
-                         "results/quick/V2/ice.nc")
-    assert proc.returncode != 0
-    log = (work / "results/quick/logs/inject/V1.log").read_text()
-    assert "ice.concentration: 0.99 is above what lattice packing of squares" in log
-    assert not (work / "results/quick/V1/ice.nc").exists()
-    assert (work / "results/quick/V2/ice.nc").exists()  # --keep-going: the rest finish
+    for extra in (["--dry-run"], []):
+        proc = run_snakemake(work, bad, *extra)
+        assert proc.returncode != 0
+        errors = [line for line in proc.stderr.splitlines() if line.startswith("error: ")]
+        assert errors == ["error: config: cases.V1.ice.concentration: 1 is above what lattice "
+                          "packing of squares can reach here (the densest lattice, less the "
+                          "ice-free patch); allowed range 0.01 to 0.9994"], proc.stderr
+        assert not (work / "results").exists()
 
 
 def test_summary_has_every_case_with_units_and_parameters(quick_study):
