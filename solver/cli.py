@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 import yaml
 
 from .config import load_case, load_study
 from .errors import CaseError
+from .io import check_output_path
 
 CASE_HELP = """A case is read either from its own YAML file (CASE) or from a study config
 (--study STUDY.yaml --case ID); see `python -m solver cases STUDY.yaml` for the ids and
@@ -52,27 +54,50 @@ def _read_case(args) -> dict:
     return case
 
 
+def _case_inputs(args) -> tuple:
+    """The files a case-reading verb reads, which its output must not overwrite."""
+    return (args.case_file, args.study)
+
+
 def _inject(args) -> None:
     from .ice import inject_case
 
+    check_output_path(args.output, "-o", _case_inputs(args))
     case = _read_case(args)
     ds = inject_case(case, args.output)
     print(f"{args.output}: {ds.attrs['n_floes']} floes, concentration "
           f"{ds.attrs['achieved_concentration']:.4f} (target {ds.attrs['target_concentration']:.4f})")
 
 
-def _simulate(args) -> None:
-    import xarray as xr
+def _read_ice(args, case: dict):
+    """The case's ice field from --ice, checked to be the one the injector makes of this case
+    (unless --allow-other-ice); None in open water."""
+    from .ice.field_file import ice_mismatch, read_ice_file
 
-    from .dem import DivergenceError
+    if case.get("ice") is None:
+        return None
+    if not args.ice:
+        raise CaseError("--ice", "this case has ice: give its ice.nc (python -m solver inject)")
+    ice = read_ice_file(args.ice, "--ice")
+    mismatch = ice_mismatch(ice, case)
+    if mismatch and not args.allow_other_ice:
+        raise CaseError("--ice", f"{args.ice} was not made for case {case['id']}: {mismatch}; give the "
+                                 "case's own ice.nc (python -m solver inject), or --allow-other-ice "
+                                 "to run this field anyway")
+    return ice
+
+
+def _simulate(args) -> None:
+    from .dem import DivergenceError, case_device, check_device
     from .simulate import simulate_case
 
+    check_output_path(args.output, "-o", (*_case_inputs(args), args.ice))
     case = _read_case(args)
-    ice = None
-    if case.get("ice") is not None:
-        if not args.ice:
-            raise CaseError("--ice", "this case has ice: give its ice.nc (python -m solver inject)")
-        ice = xr.load_dataset(args.ice)
+    if args.device:
+        check_device(args.device, "--device")
+    elif case.get("ice") is not None:
+        case_device(case)
+    ice = _read_ice(args, case)
     try:
         ds = simulate_case(case, ice, args.output, device=args.device)
     except DivergenceError as err:
@@ -80,6 +105,14 @@ def _simulate(args) -> None:
     print(f"{args.output}: {ds.sizes['time']} samples to t = {float(ds.time[-1]):.1f} s, "
           f"wall {ds.attrs['provenance_wall_time_s']:.1f} s, real-time factor "
           f"{ds.attrs['provenance_real_time_factor']:.2f} on {ds.attrs['provenance_device']}")
+
+
+def _metrics(args) -> None:
+    from .post.metrics import write_metrics
+
+    check_output_path(args.output, "-o", (args.run_file, args.openwater))
+    write_metrics(args.run_file, args.openwater, args.output, names=("RUN.nc", "--openwater"))
+    print(f"{args.output} written")
 
 
 def _warm_kernels(args) -> None:
@@ -95,6 +128,9 @@ def _warm_kernels(args) -> None:
         "region": {"kind": "field", "x_min_m": 3.0, "x_max_m": 8.0, "y_min_m": -2.0, "y_max_m": 2.0}},
         "manoeuvre": {"duration_s": 0.05}})
     import tempfile
+    if args.device:
+        from .dem import check_device
+        check_device(args.device, "--device")
     with tempfile.TemporaryDirectory() as tmp:
         ice = inject_case(copy.deepcopy(case), f"{tmp}/ice.nc")
         simulate_case(case, ice, None, device=args.device)
@@ -156,6 +192,16 @@ def parser() -> argparse.ArgumentParser:
     _case_args(p)
     p.add_argument("--ice", metavar="ICE.nc", help="the case's ice field (from `inject`)")
     p.add_argument("--device", choices=["cpu", "cuda:0"], help="override the case's dem.device")
+    p.add_argument("--allow-other-ice", action="store_true",
+                   help="run an ice.nc made from another ice section or realization than the case's")
+    p = _verb(verbs, "metrics", _metrics, "a run's manoeuvre and load metrics (metrics.nc)",
+              "Tactical diameter, advance, transfer, steady speed, mean loads and their standard "
+              "errors of one run.nc (solver.post.metrics), as the workflow's metrics stage.")
+    p.add_argument("run_file", metavar="RUN.nc", help="the case's run.nc (from `simulate`)")
+    p.add_argument("--openwater", metavar="RUN.nc",
+                   help="the matching open-water case's run.nc, for the speed loss")
+    p.add_argument("-o", "--output", required=True, metavar="METRICS.nc",
+                   help="NetCDF file to write (written atomically: a temporary name, then renamed)")
     p = _verb(verbs, "warm-kernels", _warm_kernels, "compile the Warp kernels once",
               "Fill Warp's kernel cache with a tiny coupled run, so parallel jobs do not "
               "compile at the same time.")
@@ -187,7 +233,13 @@ def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
     try:
         args.run(args)
+        sys.stdout.flush()   # here, so a reader gone early (`| head -1`) is caught below
     except CaseError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
+    except BrokenPipeError:
+        # The reader closed the pipe: send what is left to /dev/null, so Python's flush at
+        # exit does not report it again (the recipe of the signal module's docs).
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
     return 0

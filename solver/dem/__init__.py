@@ -14,13 +14,21 @@ import xarray as xr
 from .bodies import Bodies, mesh_volume, sharp_edge_points
 from .diagnostics import Diagnostics, DivergenceError
 from .floe_dem import FloeDEM
-from .model import ContactSettings, FloeModel, WaterSettings, default_device
+from .model import ContactSettings, FloeModel, WaterSettings, check_device, default_device
 from .state import FloeState
 from .stepper import Stepper
 
 __all__ = ["Bodies", "ContactSettings", "Diagnostics", "DivergenceError", "FloeDEM", "FloeModel",
-           "FloeState", "Stepper", "WaterSettings", "default_device", "dem_from_case",
-           "mesh_volume", "sharp_edge_points"]
+           "FloeState", "Stepper", "WaterSettings", "case_device", "check_device", "default_device",
+           "dem_from_case", "mesh_volume", "sharp_edge_points"]
+
+
+def case_device(case: dict) -> str | None:
+    """The Warp device of a validated case's `dem.device` (None for auto: the GPU where there
+    is one); a CaseError if it asks for CUDA on a machine without a GPU."""
+    given = case["dem"]["device"]
+    device = {"auto": None, "cpu": "cpu", "cuda": "cuda:0"}[given]
+    return device and check_device(device, "dem.device", given)
 
 
 def dem_from_case(case: dict, ice: xr.Dataset, device: str | None = None, *, cull: bool = False,
@@ -32,8 +40,8 @@ def dem_from_case(case: dict, ice: xr.Dataset, device: str | None = None, *, cul
     `dem.device` (auto: CUDA where there is a GPU). cull, mesh_moving, zone_x_m: see
     Stepper and Bodies."""
     dem_cfg = case["dem"]
-    if device is None and dem_cfg["device"] != "auto":
-        device = "cuda:0" if dem_cfg["device"] == "cuda" else "cpu"
+    if device is None:
+        device = case_device(case)
     n_floes = ice.sizes["floe"]
     density = case["ice"]["density_kg_m3"] if case.get("ice") else 900.0
     return FloeDEM(np.column_stack([ice.x.values, ice.y.values]) if n_floes else np.zeros((0, 2)),

@@ -9,6 +9,7 @@ import numpy as np
 import warp as wp
 
 from ..constants import GRAVITY_M_S2
+from ..errors import CaseError
 from . import calibration
 from .contact_law import ContactLaw
 from .geometry import MAX_SIDES
@@ -94,6 +95,16 @@ def water_law(w: WaterSettings) -> Water:
 
 def default_device() -> str:
     return "cuda:0" if wp.is_cuda_available() else "cpu"
+
+
+def check_device(device: str, option: str, given: str | None = None) -> str:
+    """`device` (a Warp device name, e.g. "cuda:0"), if this machine has it; else a CaseError
+    naming `option`, the value `given` there (default: `device`) and the devices there are."""
+    available = [d.alias for d in wp.get_devices()]
+    if device not in available:
+        raise CaseError(option, f"{given or device}: no such device here (no CUDA GPU found); "
+                                f"available: {', '.join(available)}")
+    return device
 
 
 class FloeModel:

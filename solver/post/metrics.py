@@ -37,7 +37,8 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from ..io import write_netcdf
+from ..errors import CaseError
+from ..io import read_netcdf, write_netcdf
 from ..manoeuvre_metrics import speed_loss_pct, turning_metrics
 from ..provenance import provenance_attrs
 
@@ -267,16 +268,24 @@ def _dt(t: np.ndarray) -> float:
     return float(np.median(np.diff(t))) if len(t) > 1 else math.nan
 
 
+def read_run(path: str | Path, option: str) -> xr.Dataset:
+    """The run.nc in `path`; a CaseError naming `option` and the file if it is unreadable or
+    not a run (no time histories, or no case_config: an ice.nc, say)."""
+    run = read_netcdf(path, option)
+    if "case_config" not in run.attrs or "time" not in run.dims:
+        made_by = " it is an ice.nc (the output of inject);" if "ice_config" in run.attrs else ""
+        raise CaseError(option, f"{path} is not a run.nc (no time histories with case_config);{made_by} "
+                                "give the case's run.nc (python -m solver simulate)")
+    return run
+
+
 def write_metrics(run_path: str | Path, openwater_path: str | Path | None,
-                  out_path: str | Path) -> Path:
-    """Read run.nc (and the open-water run.nc, if any), write metrics.nc atomically."""
+                  out_path: str | Path, names: tuple[str, str] = ("run", "openwater")) -> Path:
+    """Read run.nc (and the open-water run.nc, if any), write metrics.nc atomically. `names`:
+    what errors call the two inputs (the workflow's input names, or the CLI's arguments)."""
     t0 = time.perf_counter()
-    with xr.open_dataset(run_path) as run:
-        run = run.load()
-    openwater = None
-    if openwater_path is not None:
-        with xr.open_dataset(openwater_path) as ow:
-            openwater = ow.load()
+    run = read_run(run_path, names[0])
+    openwater = None if openwater_path is None else read_run(openwater_path, names[1])
     ds = case_metrics(run, openwater)
     ds.attrs["provenance_wall_time_s"] = round(time.perf_counter() - t0, 3)
     return write_netcdf(ds, out_path)
