@@ -2,12 +2,11 @@
 
 Every case is the base with overrides merged over it: mappings merge key by key, except a
 mapping that states its `kind` (a region), which replaces the base's whole, since a channel
-and a field share no keys; any other value, including null, replaces.
-Overrides are checked at their own key path
-first, so an error names where it is written; the merged case is then validated whole,
-filled with the schema's defaults, and checked for what a schema cannot say (a channel
-needs a width, a floe must fit its region, the field must be one the packing can reach,
-the DEM step must fit the coupling interval, ...).
+and a field share no keys; any other value, including null, replaces. Overrides are checked
+at their own key path first, so an error names where it is written; the merged case is then
+validated whole, filled with the schema's defaults, and checked for what a schema cannot
+say (a channel needs a width, a floe must fit its region, the field must be one the packing
+can reach, the DEM step must fit the coupling interval, ...).
 """
 
 from __future__ import annotations

@@ -72,6 +72,11 @@ class Stepper:
         self._ids = wp.zeros(65, dtype=wp.int32, device=d)   # the listed floes: count, ids
         # the kernels' views of the floes, their loads and histories (the same arrays all run)
         self._floes, self._loads, self._histories = state.kernel_views(model)
+        # which floes a launch over all of them computes: on a long step's start, or on a
+        # short step inside one (fine_only); built once, not at every step
+        self._all_floes = {fine_only: struct_from(Selection, state, fine_only=int(fine_only),
+                                                  ids=self._no_ids, use_ids=0)
+                           for fine_only in (False, True)}
         self._sleep_gap = 0        # the longest captured graph (one check at each end)
         self._query_margin = 0.0   # widening of the neighbour query (stale grid in graphs)
         self._in_capture = False
@@ -172,22 +177,21 @@ class Stepper:
         `parity` (the contact histories alternate by the step's parity)."""
         widen = CULL_SPEED_LIMIT_M_S * self.dt * self.coarse_ratio
         capacity = self._ids.shape[0] - 1
+        listed = struct_from(Selection, self.state, fine_only=1, ids=self._ids, use_ids=1)
         with wp.ScopedCapture(device=self.device) as capture:
             for s in range(self.coarse_ratio - 1):
                 self.bodies.body_force.zero_()
                 self.bodies.body_torque.zero_()
-                self._step_launches((parity + s) % 2, True, capacity, self._ids, 1,
+                self._step_launches((parity + s) % 2, listed, capacity,
                                     float(2.0 * self.model.radius_max + widen))
         return capture.graph
 
-    def _step_launches(self, parity: int, fine_only: bool, dim: int, id_list, use_ids: int,
+    def _step_launches(self, parity: int, selection: Selection, dim: int,
                        query_radius: float) -> None:
-        """Launch one step's kernels: the floes' forces, the mesh's advance, the floes'
-        integration (over `id_list`, its length first, with use_ids)."""
+        """Launch one step's kernels over dim threads: the forces of the floes `selection`
+        names, the mesh's advance, their integration."""
         md, st, bd = self.model, self.state, self.bodies
         old, new = self._histories[parity], self._histories[1 - parity]
-        selection = struct_from(Selection, st, fine_only=1 if fine_only else 0, ids=id_list,
-                                use_ids=use_ids)
         eval_floe_forces(self.device, dim, self._floes, st.water_velocity, st.external_force,
                          selection, st.computed, self.grid, query_radius, md.law, md.water_law,
                          self.dt, old, new, bd.arrays, self._loads, bd.reactions)
@@ -259,7 +263,7 @@ class Stepper:
                            bd.arrays, st.awake, st.fine)
         bd.body_force.zero_()
         bd.body_torque.zero_()
-        self._step_launches(st.steps % 2, fine_only, md.n, self._no_ids, 0,
+        self._step_launches(st.steps % 2, self._all_floes[fine_only], md.n,
                             float(2.0 * md.radius_max + self._query_margin))
         if sleep_check:
             self._update_sleep()
