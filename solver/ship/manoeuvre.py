@@ -66,8 +66,12 @@ class Manoeuvre:
         return state
 
     def finished(self, t: float, state: np.ndarray) -> bool:
+        """At `duration_s`; a turn also at `stop_heading_change_deg`, a zig-zag once its
+        second overshoot is known (ZigZag.complete)."""
         if t >= self.duration_s - 1e-9:
             return True
+        if self.zigzag is not None:
+            return self.zigzag.complete
         return self.mode == "turn" and abs(math.degrees(state[2])) >= self.stop_deg
 
 

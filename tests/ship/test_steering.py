@@ -30,3 +30,26 @@ def test_zigzag_reverses_at_the_check_angles():
     for k in range(40):
         rudder_path.append(zz2.step(k * dt, 0.0, dt))
     assert np.diff(rudder_path).max() <= 5.0 * dt + 1e-12   # the gear's rate
+
+
+def test_zigzag_is_complete_once_the_second_overshoot_is_known():
+    """A Nomoto ship (T r' + r = -K rudder) overshoots; the zig-zag is complete the first step
+    the heading is back 0.5 deg from its extreme after the third execute, not before."""
+    zz = ZigZag(rudder_deg=10.0, check_deg=10.0, rate_deg_s=5.0)
+    dt, gain, lag = 0.05, 0.5, 8.0
+    heading = rate = 0.0
+    history, done_at = [], None
+    for k in range(20000):
+        rudder = zz.step(k * dt, heading, dt)
+        history.append((zz.executes, heading))
+        if zz.complete:
+            done_at = k
+            break
+        rate += dt * (-gain * rudder - rate) / lag
+        heading += dt * rate
+    assert done_at is not None
+    after_third = np.array([h for n, h in history if n == 3])
+    peak = after_third.max()
+    assert peak > 10.0                                     # it overshot the +10 deg check
+    assert peak - after_third[-1] >= ZigZag.TURNED_BACK_DEG
+    assert peak - after_third[-2] < ZigZag.TURNED_BACK_DEG  # the step before: not yet back
