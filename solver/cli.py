@@ -143,9 +143,16 @@ def _cases(args) -> None:
         case = _study_case(study, args.show, "--show", args.study_file)
         print(yaml.safe_dump(case, sort_keys=False), end="")
         return
+    # One line a case, the id first (for scripts), then the published case it reproduces
+    # and its ice field: which realization, or open water.
+    labels = {cid: f"[{c['reference_case']}]" if c.get("reference_case") else ""
+              for cid, c in study.cases.items()}
+    id_width = max(map(len, study.cases))
+    label_width = max(map(len, labels.values()))
     for case_id, case in study.cases.items():
-        label = f"  [{case['reference_case']}]" if case.get("reference_case") else ""
-        print(f"{case_id}{label}")
+        field = "open water" if case["ice"] is None else f"realization {case['realization']}"
+        columns = [f"{case_id:<{id_width}}", f"{labels[case_id]:<{label_width}}"][:2 if label_width else 1]
+        print("  ".join(columns + [field]))
 
 
 def _calibrate_ship(args) -> None:
@@ -207,8 +214,8 @@ def parser() -> argparse.ArgumentParser:
               "compile at the same time.")
     p.add_argument("--device", choices=["cpu", "cuda:0"])
     p = _verb(verbs, "cases", _cases, "list a study's cases, or print one in full",
-              "List the case ids of a study config (with the published case each reproduces), "
-              "or print one case in full.")
+              "List the case ids of a study config, one a line, with the published case each "
+              "reproduces and its ice field's realization; or print one case in full.")
     p.add_argument("study_file", metavar="STUDY.yaml", help="study config")
     p.add_argument("--show", metavar="ID", help="print this case, defaults filled, as YAML")
     p = _verb(verbs, "calibrate-ship", _calibrate_ship, "calibrate the ship to the open-water turn",

@@ -15,22 +15,23 @@ properties:
   description:
     type: string
   realizations:
-    type: integer
-    minimum: 1
-    maximum: 1000
+    $ref: "#/$defs/realizations"
     default: 1
-    description: Independently seeded ice fields per case.
   base:
     $ref: "#/$defs/case"
     description: The complete default case; every other case overrides parts of it.
   cases:
     type: object
     description: >
-      Named single cases, each a partial case (any keys of $defs/case) merged over the base.
+      Named single cases, each a partial case (any keys of $defs/case) merged over the base,
+      and beside them `realizations`, this case's own count (not merged into the case).
     propertyNames:
       pattern: "^[A-Za-z0-9][A-Za-z0-9_.+-]*$"
     additionalProperties:
       type: object
+      properties:
+        realizations:
+          $ref: "#/$defs/realizations"
   sweeps:
     type: object
     description: >
@@ -42,6 +43,16 @@ properties:
       $ref: "#/$defs/sweep"
 
 $defs:
+  realizations:
+    type: integer
+    minimum: 1
+    maximum: 1000
+    description: >
+      Ice fields per case: N > 1 makes N cases, <id>-r0 .. <id>-r<N-1>, of realization
+      0 .. N-1 (N = 1 keeps the id). Realization k of cases with the same ice section is
+      the same field. Open-water cases (ice null) have one. The study's value, unless a
+      sweep's or named case's own is given.
+
   sweep:
     type: object
     additionalProperties: false
@@ -49,6 +60,8 @@ $defs:
     properties:
       description:
         type: string
+      realizations:
+        $ref: "#/$defs/realizations"
       overrides:
         type: object
         description: A partial case merged over the base for every point of this sweep.
@@ -89,7 +102,9 @@ $defs:
         type: integer
         minimum: 0
         default: 0
-        description: Index of the ice-field realization (seeds the injector).
+        description: >
+          Index of the ice-field realization (seeds the injector); set from 0 to N-1 where
+          the study's `realizations` N is over 1.
       ice:
         $ref: "#/$defs/ice"
       contact:

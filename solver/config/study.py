@@ -7,6 +7,11 @@ at their own key path first, so an error names where it is written; the merged c
 validated whole, filled with the schema's defaults, and checked for what a schema cannot
 say (a channel needs a width, a floe must fit its region, the field must be one the packing
 can reach, the DEM step must fit the coupling interval, ...).
+
+A case with ice expands into `realizations` cases, one per ice field (<id>-r<k>, k = 0 ..
+N-1, where N > 1). The injector seeds a field from the ice section and the realization alone,
+so realization k of every case with the same ice section is the same field: the cases of a
+sweep that leaves the ice alone are paired.
 """
 
 from __future__ import annotations
@@ -28,8 +33,8 @@ _UNIT_SUFFIXES = ("_kg_m3", "_N_m", "_m_s", "_deg_s", "_MPa", "_deg", "_m2", "_P
 @dataclass
 class Study:
     name: str
-    realizations: int
-    cases: dict[str, dict]          # case id -> full, defaults-filled case
+    realizations: int               # the study's own; sweeps and named cases may give theirs
+    cases: dict[str, dict]          # case id (<id>-r<k> for realization k of N > 1) -> full case
     groups: dict[str, list[str]]    # "cases" (the named cases), then each sweep's name -> its case ids
     config: dict = field(repr=False)  # the study config as written, with defaults
 
@@ -135,28 +140,47 @@ def _check_sweep_value(dotted: str, index: int, value, where: str) -> None:
         raise CaseError(f"{where}.{dotted}", err.message) from None
 
 
+def _realizations(case_id: str, case: dict, n: int, where: str) -> list[tuple[str, dict]]:
+    """(id, override) of each realization of a case: N > 1 ice fields are <id>-r0 ..
+    <id>-r<N-1> with `realization` 0 .. N-1; one (open water has one) keeps the id."""
+    if n == 1 or case.get("ice") is None:
+        return [(case_id, {})]
+    if "realization" in case:
+        raise CaseError(f"{where}.realization", f"set by realizations ({n}) here; give one or "
+                        "the other (realization: an index with realizations: 1)")
+    return [(f"{case_id}-r{k}", {"realization": k}) for k in range(n)]
+
+
 def expand(config: dict) -> tuple[dict[str, dict], dict[str, list[str]]]:
-    """All cases of a validated study config, by id, in the order written, and the ids each
-    part of the study made: "cases" for the named cases, then each sweep by its name (the
-    `base` case that a study of neither makes is in no group)."""
+    """All cases of a validated study config, by id, in the order written (a case's
+    realizations in turn), and the ids each part of the study made: "cases" for the named
+    cases, then each sweep by its name (the `base` case that a study of neither makes is in
+    no group). Named cases and sweeps take the study's `realizations` unless they give their
+    own."""
     base = config["base"]
+    study_n = config.get("realizations", 1)
     cases: dict[str, dict] = {}
     groups: dict[str, list[str]] = {}
 
     def add(case_id: str, overrides: list[dict], where: str, label: str | None = None,
-            group: str | None = None):
-        if case_id in cases:
-            raise CaseError(where, f"case id {case_id!r} is used twice; case ids must be unique")
-        case = merge(base, *overrides, {"id": case_id})
-        if label is not None:
-            case["reference_case"] = label
-        cases[case_id] = complete_case(case, where)
-        if group is not None:
-            groups.setdefault(group, []).append(case_id)
+            group: str | None = None, n_realizations: int = 1):
+        merged = merge(base, *overrides)
+        for member_id, realization in _realizations(case_id, merged, n_realizations, where):
+            if member_id in cases:
+                raise CaseError(where, f"case id {member_id!r} is used twice; case ids must be unique")
+            case = merge(merged, {"id": member_id}, realization)
+            if label is not None:
+                case["reference_case"] = label
+            cases[member_id] = complete_case(case, where)
+            if group is not None:
+                groups.setdefault(group, []).append(member_id)
 
-    for case_id, override in (config.get("cases") or {}).items():
+    for case_id, written in (config.get("cases") or {}).items():
+        # `realizations` stands beside the case's keys: a count of cases, not a case key.
+        override = {k: v for k, v in written.items() if k != "realizations"}
         _check_override(override, f"cases.{case_id}")
-        add(case_id, [override], f"cases.{case_id}", group="cases")
+        add(case_id, [override], f"cases.{case_id}", group="cases",
+            n_realizations=written.get("realizations", study_n))
 
     for name, sweep in (config.get("sweeps") or {}).items():
         where = f"sweeps.{name}"
@@ -177,10 +201,11 @@ def expand(config: dict) -> tuple[dict[str, dict], dict[str, list[str]]]:
                 case_id = "-".join([name] + [_spell(v) + _unit(d) for d, v in zip(params, combo)])
             label = _fill(sweep["reference_case"], case, f"{where}.reference_case") \
                 if "reference_case" in sweep else None
-            add(case_id, [overrides, point], f"{where} (case {case_id})", label, group=name)
+            add(case_id, [overrides, point], f"{where} (case {case_id})", label, group=name,
+                n_realizations=sweep.get("realizations", study_n))
 
     if not cases:
-        add("base", [], "base")
+        add("base", [], "base", n_realizations=study_n)
     return cases, groups
 
 
