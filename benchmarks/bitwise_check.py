@@ -4,8 +4,8 @@ a reference directory made by the same script on the code before the change.
     python benchmarks/bitwise_check.py --out /tmp/ref            # before the change
     python benchmarks/bitwise_check.py --out /tmp/new --compare /tmp/ref
 
-The cases: rudder-35deg of configs/paper.yaml over 25 s (the R field, the hull flow, the
-far-field freeze), modulus-203.335MPa over 3 s (stiff contacts: the multirate path), and
+The cases: rudder-35deg-r0 of configs/paper.yaml over 25 s (the R field, the hull flow, the
+far-field freeze), modulus-203.335MPa-r0 over 3 s (stiff contacts: the multirate path), and
 the V1 tow of configs/quick.yaml with its channel's walls and the freeze behind the stern.
 Every data variable and coordinate must be identical (NaN equal to NaN), and so must every
 attribute but the run-dependent `provenance_*`. Exit code 1 on any difference.
@@ -28,8 +28,8 @@ import xarray as xr
 
 ROOT = Path(__file__).resolve().parents[1]
 CASES = {  # name: (study, case id, duration cap s, overrides)
-    "rudder-35deg-25s": ("configs/paper.yaml", "rudder-35deg", 25.0, {}),
-    "modulus-203MPa-3s": ("configs/paper.yaml", "modulus-203.335MPa", 3.0, {}),
+    "rudder-35deg-25s": ("configs/paper.yaml", "rudder-35deg-r0", 25.0, {}),
+    "modulus-203MPa-3s": ("configs/paper.yaml", "modulus-203.335MPa-r0", 3.0, {}),
     "quick-V1-walls-freeze": ("configs/quick.yaml", "V1", None,
                               {"ice.region.walls": True, "dem.freeze_behind_stern_m": 0.0}),
 }

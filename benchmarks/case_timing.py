@@ -1,6 +1,6 @@
 """Wall time and real-time factor of whole cases: inject + simulate, one after the other.
 
-    python benchmarks/case_timing.py configs/paper.yaml V1 rudder-35deg --device cuda:0 \
+    python benchmarks/case_timing.py configs/paper.yaml V1 rudder-35deg-r0 --device cuda:0 \
         --out timing.json [--duration 60]
 
 Writes each case's run.nc beside the JSON and prints, per case: floes, simulated time,

@@ -9,6 +9,7 @@
 # point on the waterline at t = 0. A starboard turn (positive rudder) goes towards -y.
 #
 # Run it:   snakemake --cores 2            (this is the default config)
+# The DEM time-step check is a study of its own: configs/convergence.yaml
 # One case: python -m solver cases configs/paper.yaml --show V1 > v1.yaml
 #           python -m solver inject v1.yaml -o v1-ice.nc
 
@@ -16,7 +17,10 @@ study: paper
 description: >
   Reference study: V1 channel tow, V2 open-water turn, S floe-shape sweep, E modulus sweep,
   R rudder sweep, each at model scale.
-realizations: 1
+# Three ice fields per case (<id>-r0 .. -r2); realization k of each sweep case that keeps the
+# ice section is the same field, so the sweeps' differences are paired. See
+# docs/validation.md#realizations
+realizations: 3
 
 # The base case is the R field (square floes 0.4 m, 40 %), turning at 35 deg. Every case
 # below overrides parts of it.
@@ -48,8 +52,8 @@ base:
     friction_ice_hull: 0.1      # Finnish-Swedish Ice Class Rules value
   ship: {}                      # the reference ship: the schema's defaults (STUDY.md)
   # The DEM step is time_step_safety / omega_max: 0.2 is 0.1 of the stability limit and
-  # about 11 steps per contact (the library's default is 0.1). The half-step cases below
-  # check it; see docs/validation.md#time-step-convergence
+  # about 11 steps per contact (the library's default is 0.1). configs/convergence.yaml
+  # checks it; see docs/validation.md#time-step-convergence
   # Far field: floes more than 4 m (about half a hull length) from the hull's waterline
   # rectangle are held still, not stepped, and let go when the hull comes back within 4 m;
   # see docs/validation.md#far-field-freeze
@@ -62,7 +66,8 @@ base:
     rudder_start_s: 13
 
 cases:
-  V1: &V1
+  V1:
+    realizations: 1             # one field: a 30 min tow on the CPU, its mean good to 0.6 %
     reference_case: V1
     description: Towed straight through a brash channel at constant speed (HSVA test).
     ice:
@@ -92,20 +97,6 @@ cases:
     reference_case: V2
     description: 35 deg turning circle in open water.
     ice: null
-  # Time-step convergence (the study's grid study, here the DEM step): V1 and the R 35 deg
-  # turn again at half the step. The summary's resistance and tactical diameter of these
-  # against V1 and rudder-35deg are the check. V1's step is 2.5 ms at time_step_safety
-  # 0.2 and 1.25 ms at 0.1. The R field's is 5 ms at both 0.2 and 0.1 (its heave sets it,
-  # capped at half the 10 ms coupling interval), so its half is time_step_safety 0.05,
-  # 2.5 ms. See docs/validation.md#time-step-convergence
-  V1-half-step:
-    <<: *V1
-    reference_case: ""
-    description: V1 at half the DEM time step (convergence check).
-    dem: {freeze_behind_stern_m: 3.0, freeze_beyond_hull_m: null, time_step_safety: 0.1}
-  rudder-35deg-half-step:
-    description: The R 35 deg turn at half the DEM time step (convergence check).
-    dem: {time_step_safety: 0.05}
 
 # Each sweep runs every combination of its values. The study's S, E and R outcomes are not
 # given to this project: the model predicts them; see docs/validation.md#the-r-s-and-e-sweeps

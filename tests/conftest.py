@@ -19,7 +19,8 @@ def paper_fields(tmp_path_factory) -> dict[str, xr.Dataset]:
     fields = {}
     for case in ("V1", "shape-circle", "shape-square", "shape-triangle", "rudder-35deg"):
         path = out / f"{case}.nc"
-        proc = run_solver("inject", "--study", "configs/paper.yaml", "--case", case,
+        case_id = case if case == "V1" else f"{case}-r0"     # realization 0 of three
+        proc = run_solver("inject", "--study", "configs/paper.yaml", "--case", case_id,
                           "-o", str(path))
         assert proc.returncode == 0, proc.stderr
         fields[case] = xr.load_dataset(path)

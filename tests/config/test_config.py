@@ -51,16 +51,16 @@ def test_paper_cases_carry_the_studys_parameters():
     assert v1["contact"]["youngs_modulus_MPa"] == 290 and v1["contact"]["poisson_ratio"] == 0.3
     assert cases["V2"]["ice"] is None and cases["V2"]["manoeuvre"]["rudder_angle_deg"] == 35
     for shape in ("circle", "square", "triangle"):
-        ice = cases[f"shape-{shape}"]["ice"]
+        ice = cases[f"shape-{shape}-r0"]["ice"]
         assert (ice["shape"], ice["area_m2"], ice["thickness_m"], ice["concentration"]) == \
             (shape, 0.042, 0.02, 0.10)
     for e in (33.889, 133.556, 203.335):
-        case = cases[f"modulus-{e:g}MPa"]
+        case = cases[f"modulus-{e:g}MPa-r0"]
         assert case["contact"]["youngs_modulus_MPa"] == e
         assert case["contact"]["stiffness_from"] == "modulus"
         assert case["ice"]["diameter_m"] == 0.2314
     for angle in (15, 25, 35):
-        case = cases[f"rudder-{angle}deg"]
+        case = cases[f"rudder-{angle}deg-r0"]
         assert case["manoeuvre"]["rudder_angle_deg"] == angle
         assert (case["ice"]["side_m"], case["ice"]["concentration"]) == (0.4, 0.40)
     ship = v1["ship"]
@@ -71,7 +71,8 @@ def test_paper_cases_carry_the_studys_parameters():
 
 def test_rudder_cases_share_one_ice_section():
     cases = load_study(ROOT / "configs" / "paper.yaml").cases
-    assert cases["rudder-15deg"]["ice"] == cases["rudder-35deg"]["ice"]
+    assert cases["rudder-15deg-r0"]["ice"] == cases["rudder-35deg-r0"]["ice"]
+    assert cases["rudder-15deg-r2"]["realization"] == cases["rudder-35deg-r2"]["realization"] == 2
 
 
 def test_quick_config_has_the_same_shape():
@@ -92,7 +93,7 @@ def test_merge_replaces_regions_whole_and_null_replaces():
 
 def test_sweep_ids_templates_and_cartesian_product():
     config = copy.deepcopy(PAPER)
-    config["cases"] = {}
+    config["cases"], config["realizations"] = {}, 1
     config["sweeps"] = {"grid": {"parameters": {"manoeuvre.rudder_angle_deg": [15, 35],
                                                 "ice.thickness_m": [0.02, 0.04]}},
                         "named": {"id": "t{ice.thickness_m}", "reference_case": "X-{ice.shape}",
@@ -129,7 +130,7 @@ def test_defaults_are_filled_from_the_schema():
     (lambda c: c.update(realizations=0), "realizations: 0 is out of range; allowed range 1 <="),
     (lambda c: c.update(stdy="x"), "unknown key 'stdy'"),
     (lambda c: c["base"].pop("ice"), "base: missing required key 'ice'"),
-    (lambda c: c["sweeps"]["rudder"].update(id="same"), "case id 'same' is used twice"),
+    (lambda c: c["sweeps"]["rudder"].update(id="same"), "case id 'same-r0' is used twice"),
     (lambda c: c["sweeps"]["shape"]["overrides"]["ice"].update(concentration=0.9,
                                                                 packing={"method": "random"}),
      "sweeps.shape (case shape-circle).ice.concentration: 0.9 is above what random"),

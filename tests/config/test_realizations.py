@@ -9,9 +9,9 @@ import xarray as xr
 import yaml
 
 from solver.cli import main
-from solver.config import study_from_config
+from solver.config import load_study, study_from_config
 from solver.errors import CaseError
-from solver.ice import inject_case
+from solver.ice import field_seed, inject_case
 
 from helpers.commands import ROOT, run_solver
 
@@ -159,3 +159,41 @@ def test_cases_verb_lists_each_realization(tmp_path, capsys):
     # the columns line up: every field starts at the same place
     assert len({line.index("realization") if "realization" in line else line.index("open water")
                 for line in lines}) == 1
+
+
+def test_paper_study_runs_three_fields_but_one_for_v1():
+    study = load_study(ROOT / "configs" / "paper.yaml")
+    cases = study.cases
+    assert study.realizations == 3
+    assert "V1" in cases and cases["V1"]["realization"] == 0
+    assert {"V2", "openwater-15deg", "openwater-25deg"} <= set(cases)
+    ice_sweeps = [c for name in ("shape", "modulus", "rudder") for c in study.groups[name]]
+    assert len(ice_sweeps) == 9 * 3 and len(cases) == 4 + 27
+    assert not any("half-step" in c for c in cases)      # moved to configs/convergence.yaml
+
+
+def test_convergence_study_pairs_its_steps_on_the_paper_fields():
+    """configs/convergence.yaml: V1 and R 35 deg as sweeps of dem.time_step_safety; its cases
+    equal the paper study's but for the step, and each R realization is one field at both
+    steps (and the paper's R 35 deg field of that realization)."""
+    study = load_study(ROOT / "configs" / "convergence.yaml")
+    paper = load_study(ROOT / "configs" / "paper.yaml").cases
+    cases = study.cases
+    assert study.groups == {
+        "v1_step": ["V1-safety-0.2", "V1-safety-0.1"],
+        "r35_step": [f"rudder-35deg-safety-{s}-r{k}" for s in ("0.2", "0.05") for k in range(3)]}
+
+    def physics(case):
+        return {k: v for k, v in case.items() if k not in ("id", "description", "reference_case")}
+
+    assert physics(cases["V1-safety-0.2"]) == physics(paper["V1"])
+    v1_half = copy.deepcopy(paper["V1"])
+    v1_half["dem"]["time_step_safety"] = 0.1
+    assert physics(cases["V1-safety-0.1"]) == physics(v1_half)
+    for k in range(3):
+        assert physics(cases[f"rudder-35deg-safety-0.2-r{k}"]) == physics(paper[f"rudder-35deg-r{k}"])
+        half = cases[f"rudder-35deg-safety-0.05-r{k}"]
+        assert half["dem"]["time_step_safety"] == 0.05
+        assert field_seed(half["ice"], k) == field_seed(paper[f"rudder-35deg-r{k}"]["ice"], k)
+    seeds = {field_seed(cases[f"rudder-35deg-safety-0.05-r{k}"]["ice"], k) for k in range(3)}
+    assert len(seeds) == 3

@@ -17,4 +17,4 @@ def test_the_paper_study_starts_its_longest_cases_first():
     assert min(work[c] for c in long) > 10 * max(work[c] for c in turns)
     assert min(work[c] for c in turns) > 10 * max(work[c] for c in open_water)
     # stiffer floes, shorter steps: E 203 > 133 > 34 MPa
-    assert work["modulus-203.335MPa"] > work["modulus-133.556MPa"] > work["modulus-33.889MPa"]
+    assert work["modulus-203.335MPa-r0"] > work["modulus-133.556MPa-r0"] > work["modulus-33.889MPa-r0"]

@@ -19,7 +19,7 @@ from solver.simulate import simulate_case
 @pytest.fixture(scope="module")
 def far_floes_run(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("far-floes")
-    case = copy.deepcopy(load_study("configs/paper.yaml").cases["rudder-35deg"])
+    case = copy.deepcopy(load_study("configs/paper.yaml").cases["rudder-35deg-r0"])
     case["ice"]["region"] = {"kind": "field", "x_min_m": 150.0, "x_max_m": 160.0,
                              "y_min_m": 150.0, "y_max_m": 160.0}
     case["ice"]["ice_free_patch"] = None

@@ -176,8 +176,8 @@ def test_no_waterline_at_the_draught(quick, tmp_path):
 
 
 def test_the_parametric_panel_count(quick):
-    for study in (quick, load_study("configs/paper.yaml")):
-        case = study.cases["rudder-35deg"]
+    for study, case_id in ((quick, "rudder-35deg"), (load_study("configs/paper.yaml"), "rudder-35deg-r0")):
+        case = study.cases[case_id]
         n_length, n_girth = case["flow"]["panels_length"], case["flow"]["panels_girth"]
         _, t = panel_mesh(case["ship"], case["water"]["density_kg_m3"], n_length, n_girth)
         assert len(t) == parametric_panel_count(n_length, n_girth)

@@ -1,6 +1,9 @@
 """`snakemake --config realizations=N`: the study-level count from the command line, merged over
 the study config, makes one job and one folder per realization."""
 
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 import xarray as xr
@@ -34,6 +37,19 @@ def test_command_line_realizations_plan_two_jobs_per_ice_case(tmp_path):
     assert "V2" in expected and "V1-r1" in expected and "rudder-35deg-r1" in expected
     for rule in ("inject", "simulate", "metrics"):
         assert planned(proc, rule) == expected
+
+
+def test_command_line_realizations_without_a_configfile_override_the_paper_study(tmp_path):
+    """No --configfile: the default study is read, and --config merged over it (V1 keeps its
+    own count of one)."""
+    cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory",
+           str(tmp_path), "--cores", "2", "--dry-run", "--config", "realizations=2"]
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stderr
+    ids = planned(proc, "inject")
+    assert "V1" in ids and "V1-r0" not in ids and "V2" in ids
+    assert [c for c in ids if c.startswith("rudder-35deg")] == ["rudder-35deg-r0", "rudder-35deg-r1"]
+    assert len(ids) == 4 + 9 * 2          # V1, V2, two open-water turns; 9 ice sweep cases x 2
 
 
 @pytest.mark.slow
