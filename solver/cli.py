@@ -110,8 +110,9 @@ def _simulate(args) -> None:
 def _metrics(args) -> None:
     from .post.metrics import write_metrics
 
-    check_output_path(args.output, "-o", (args.run_file, args.openwater))
-    write_metrics(args.run_file, args.openwater, args.output, names=("RUN.nc", "--openwater"))
+    check_output_path(args.output, "-o", (args.run_file, args.openwater, args.ice))
+    write_metrics(args.run_file, args.openwater, args.output, names=("RUN.nc", "--openwater", "--ice"),
+                  ice_path=args.ice, ice_required=True)
     print(f"{args.output} written")
 
 
@@ -195,11 +196,15 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--allow-other-ice", action="store_true",
                    help="run an ice.nc made from another ice section or realization than the case's")
     p = _verb(verbs, "metrics", _metrics, "a run's manoeuvre and load metrics (metrics.nc)",
-              "Tactical diameter, advance, transfer, steady speed, mean loads and their standard "
-              "errors of one run.nc (solver.post.metrics), as the workflow's metrics stage.")
+              "Tactical diameter, advance, transfer, steady speed, zig-zag overshoots, mean loads "
+              "and their standard errors, and the share of the manoeuvre in ice, of one run.nc "
+              "(solver.post.metrics), as the workflow's metrics stage.")
     p.add_argument("run_file", metavar="RUN.nc", help="the case's run.nc (from `simulate`)")
     p.add_argument("--openwater", metavar="RUN.nc",
                    help="the matching open-water case's run.nc, for the speed loss")
+    p.add_argument("--ice", metavar="ICE.nc",
+                   help="the case's ice.nc (needed if the case has ice), for the share of the "
+                        "manoeuvre in ice")
     p.add_argument("-o", "--output", required=True, metavar="METRICS.nc",
                    help="NetCDF file to write (written atomically: a temporary name, then renamed)")
     p = _verb(verbs, "warm-kernels", _warm_kernels, "compile the Warp kernels once",

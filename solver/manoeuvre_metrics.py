@@ -14,7 +14,9 @@ turn may go either way; lengths are returned as positive magnitudes.
   2 U / |r| averaged over the part of the turn past `steady_from_deg` of heading change;
 * steady speed and the times to 90 and 180 deg of heading change (from the execute);
 * zig-zag: the overshoot angles, how far the heading swings past each check angle after
-  each rudder reversal.
+  each rudder reversal (`zigzag_metrics` from the heading alone, `zigzag_overshoots_deg`
+  from the rudder history), the time to the second execute and the MSC.137(76) 5.3.3.3
+  overshoot limits (`imo_zigzag_limit_deg`).
 
 Crossing points are interpolated linearly between samples.
 """
@@ -116,3 +118,82 @@ def zigzag_overshoots_deg(t, psi, rudder, check_deg: float) -> list[float]:
         extreme = segment.max() if turning_up else segment.min()
         overshoots.append(float(abs(extreme) - check_deg))
     return overshoots
+
+
+@dataclass(frozen=True)
+class ZigZagMetrics:
+    first_overshoot_deg: float
+    second_overshoot_deg: float
+    time_to_second_execute_s: float   # from the first execute (MSC/Circ.1053 "initial turning time")
+
+
+def _first_at_or_beyond(t, values, level, start: int):
+    """First time at or after sample `start` where `values` >= level (linear interpolation
+    between samples), and the sample index there; (NaN, None) if never."""
+    k = np.flatnonzero(values[start:] >= level)
+    if len(k) == 0:
+        return math.nan, None
+    i = start + int(k[0])
+    if i == 0 or values[i - 1] >= level:
+        return float(t[i]), i
+    f = (level - values[i - 1]) / (values[i] - values[i - 1])
+    return float(t[i - 1] + f * (t[i] - t[i - 1])), i
+
+
+def _overshoot(side_heading, a: int, b: int | None, check_deg: float) -> float:
+    """How far `side_heading` (heading change, positive towards the side just checked)
+    goes beyond the check angle between samples a and b: NaN unless it has turned back
+    before b (its extreme is not the last sample looked at)."""
+    segment = side_heading[a:b]
+    if len(segment) < 2:
+        return math.nan
+    k = int(np.argmax(segment))
+    if k == len(segment) - 1:
+        return math.nan
+    return float(segment[k] - check_deg)
+
+
+def zigzag_metrics(t, heading_deg, execute_s: float, check_deg: float) -> ZigZagMetrics:
+    """Zig-zag metrics (MSC.137(76) 4.2.3 and MSC/Circ.1053) from the heading history.
+
+    Heading change from the heading at the first execute (`execute_s`), either way first.
+    The second execute is where it first reaches the check angle (the rudder is reversed
+    there), the third where it reaches the check angle on the other side, the fourth back
+    on the first side. First overshoot: the largest heading change beyond the check angle
+    between the second and third executes; second overshoot: the same on the other side
+    between the third and the fourth executes (or the run's end). NaN where the run stops
+    before the heading has turned back. Crossings interpolated linearly between samples.
+    """
+    t, heading = np.asarray(t, float), np.asarray(heading_deg, float)
+    change = heading - float(np.interp(execute_s, t, heading))
+    k0 = int(np.searchsorted(t, execute_s, side="left"))
+    t2, i2 = _first_at_or_beyond(t, np.abs(change), check_deg, k0)
+    if i2 is None:
+        return ZigZagMetrics(math.nan, math.nan, math.nan)
+    side = 1.0 if change[i2] > 0 else -1.0      # the first turn's direction
+    _, i3 = _first_at_or_beyond(t, -side * change, check_deg, i2)
+    _, i4 = (math.nan, None) if i3 is None else _first_at_or_beyond(t, side * change, check_deg, i3)
+    first = _overshoot(side * change, i2, i3, check_deg)
+    second = math.nan if i3 is None else _overshoot(-side * change, i3, i4, check_deg)
+    return ZigZagMetrics(first, second, t2 - execute_s)
+
+
+def imo_zigzag_limit_deg(check_deg: float, which: str, lpp_over_speed_s: float) -> float:
+    """Largest overshoot MSC.137(76) 5.3.3.3 allows (deg), NaN where it sets none.
+
+    `lpp_over_speed_s`: L/V at full scale (Lpp in m over the test speed in m/s).
+    10/10 first overshoot: 10 deg if L/V < 10 s, 20 deg if L/V >= 30 s, 5 + (L/V)/2 between;
+    10/10 second overshoot: 25 deg, 40 deg, 17.5 + 0.75 L/V between; 20/20 first: 25 deg.
+    `which`: "first" or "second".
+    """
+    lv = lpp_over_speed_s
+    if check_deg == 20.0 and which == "first":
+        return 25.0
+    if check_deg != 10.0 or not math.isfinite(lv):
+        return math.nan
+    low, high, slope, offset = (10.0, 20.0, 0.5, 5.0) if which == "first" else (25.0, 40.0, 0.75, 17.5)
+    if lv < 10.0:
+        return low
+    if lv >= 30.0:
+        return high
+    return offset + slope * lv

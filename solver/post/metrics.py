@@ -24,6 +24,17 @@ lambda^3 (same water density at both scales, as the study's 49.147 N -> 1.263 MN
 
 IMO flags (`imo_*_ok`) are int8: 1 meets the criterion, 0 fails it, -1 not assessed (the
 run does not reach the metric, e.g. a tow); see their `flag_values` / `flag_meanings`.
+
+A zig-zag run (`manoeuvre.zigzag_deg` set) has the zig-zag metrics
+(`solver.manoeuvre_metrics.zigzag_metrics`) and NaN turning metrics; a turn the reverse.
+The zig-zag criteria are MSC.137(76) 5.3.3.3 with L/V at full scale (Lpp x lambda over the
+approach speed x sqrt(lambda)): 10/10 first overshoot <= 10 deg (L/V < 10 s), 20 deg
+(L/V >= 30 s), 5 + (L/V)/2 between; 10/10 second overshoot <= 25, 40, 17.5 + 0.75 L/V;
+20/20 first overshoot <= 25 deg; -1 for other zig-zags. Windows named in the metric: the
+steady turn (`*_steady_mean_*`) is the steady speed's, from `manoeuvre.steady_from_deg` of
+heading change to the end; `track_length_60s_m` the first 60 s after the execute. Zone
+forces are body x (forward) and y (to port) means over the load window. The coverage share:
+solver.post.coverage.
 """
 
 from __future__ import annotations
@@ -39,8 +50,9 @@ import xarray as xr
 
 from ..errors import CaseError
 from ..io import read_netcdf, write_netcdf
-from ..manoeuvre_metrics import speed_loss_pct, turning_metrics
+from ..manoeuvre_metrics import imo_zigzag_limit_deg, speed_loss_pct, turning_metrics, zigzag_metrics
 from ..provenance import provenance_attrs
+from .coverage import coverage_window_s, ice_coverage_share
 
 MIN_BATCHES, MAX_BATCHES = 10, 20
 MIN_BATCH_OVER_TAU = 10.0
@@ -74,12 +86,62 @@ METRICS: dict[str, tuple[str, str]] = {
     "ice_yaw_moment_amplitude_N_m": ("N m", "ice yaw moment amplitude, half its peak-to-peak range over the "
                                      "window"),
     "heave_amplitude_m": ("m", "heave amplitude, half its peak-to-peak range over the window"),
+    "heave_mean_sinkage_m": ("m", "mean sinkage over the window: minus the mean heave (down positive)"),
+    "heave_oscillation_amplitude_m": ("m", "heave oscillation amplitude over the window: sqrt(2) x the "
+                                      "standard deviation of heave (a sinusoid's amplitude)"),
     "rudder_force_x_mean_N": ("N", "mean rudder force along body x over the window"),
     "rudder_force_y_mean_N": ("N", "mean rudder force along body y (to port) over the window"),
     "thrust_mean_N": ("N", "mean propeller disk thrust over the window"),
     "torque_mean_N_m": ("N m", "mean propeller disk torque over the window"),
+    "ice_yaw_moment_steady_mean_N_m": ("N m", "mean ice yaw moment over the steady turn (steady_from_deg to "
+                                       "the end), about midship, counter-clockwise seen from above positive"),
+    "ice_lateral_force_steady_mean_N": ("N", "mean lateral ice force over the steady turn (steady_from_deg "
+                                        "to the end), along body y, to port positive"),
+    "ice_force_x_bow_port_mean_N": ("N", "mean ice force on the bow port zone, "
+                                    "body x, forward, over the window"),
+    "ice_force_y_bow_port_mean_N": ("N", "mean ice force on the bow port zone, "
+                                    "body y, to port, over the window"),
+    "ice_force_x_bow_starboard_mean_N": ("N", "mean ice force on the bow starboard zone, "
+                                         "body x, forward, over the window"),
+    "ice_force_y_bow_starboard_mean_N": ("N", "mean ice force on the bow starboard zone, "
+                                         "body y, to port, over the window"),
+    "ice_force_x_midship_port_mean_N": ("N", "mean ice force on the midship port zone, "
+                                        "body x, forward, over the window"),
+    "ice_force_y_midship_port_mean_N": ("N", "mean ice force on the midship port zone, "
+                                        "body y, to port, over the window"),
+    "ice_force_x_midship_starboard_mean_N": ("N", "mean ice force on the midship starboard zone, "
+                                             "body x, forward, over the window"),
+    "ice_force_y_midship_starboard_mean_N": ("N", "mean ice force on the midship starboard zone, "
+                                             "body y, to port, over the window"),
+    "ice_force_x_stern_port_mean_N": ("N", "mean ice force on the stern port zone, "
+                                      "body x, forward, over the window"),
+    "ice_force_y_stern_port_mean_N": ("N", "mean ice force on the stern port zone, "
+                                      "body y, to port, over the window"),
+    "ice_force_x_stern_starboard_mean_N": ("N", "mean ice force on the stern starboard zone, "
+                                           "body x, forward, over the window"),
+    "ice_force_y_stern_starboard_mean_N": ("N", "mean ice force on the stern starboard zone, "
+                                           "body y, to port, over the window"),
+    "track_length_60s_m": ("m", "distance sailed along the track in the first 60 s after the rudder "
+                           "execute"),
+    "ice_coverage_share": ("1", "share of the window's samples with the whole waterline in ice, 2 beams "
+                           "inside the region's edges (tow in a channel: ice 2 beams ahead of the bow)"),
+    "zigzag_first_overshoot_deg": ("deg", "zig-zag first overshoot angle, beyond the check angle after "
+                                   "the second execute (IMO MSC.137(76))"),
+    "zigzag_second_overshoot_deg": ("deg", "zig-zag second overshoot angle, beyond the check angle after "
+                                    "the third execute"),
+    "zigzag_time_to_second_execute_s": ("s", "zig-zag time from the first execute to the second (the "
+                                        "first rudder reversal)"),
+    "imo_zigzag_10_first_overshoot_ok": ("1", "IMO criterion 10/10 zig-zag first overshoot met (MSC.137(76) "
+                                         "5.3.3.3.1)"),
+    "imo_zigzag_10_second_overshoot_ok": ("1", "IMO criterion 10/10 zig-zag second overshoot met "
+                                          "(MSC.137(76) 5.3.3.3.2)"),
+    "imo_zigzag_20_first_overshoot_ok": ("1", "IMO criterion 20/20 zig-zag first overshoot <= 25 deg met "
+                                         "(MSC.137(76) 5.3.3.3.3)"),
 }
-FLAGS = ("imo_tactical_diameter_ok", "imo_advance_ok")
+FLAGS = ("imo_tactical_diameter_ok", "imo_advance_ok", "imo_zigzag_10_first_overshoot_ok",
+         "imo_zigzag_10_second_overshoot_ok", "imo_zigzag_20_first_overshoot_ok")
+ZONES = ("bow_port", "bow_starboard", "midship_port", "midship_starboard", "stern_port", "stern_starboard")
+TRACK_TIME_S = 60.0
 
 
 @dataclass(frozen=True)
@@ -180,17 +242,72 @@ def _flag(value: float, limit: float) -> int:
     return -1 if not math.isfinite(value) else int(value < limit)
 
 
+def _flag_at_most(value: float, limit: float) -> int:
+    return -1 if not (math.isfinite(value) and math.isfinite(limit)) else int(value <= limit)
+
+
+def zigzag_deg(run: xr.Dataset) -> float | None:
+    """The zig-zag's rudder and check angle (deg) of a zig-zag run, else None."""
+    man = _case_config(run).get("manoeuvre", {})
+    angle = man.get("zigzag_deg")
+    return float(angle) if angle and run.attrs.get("mode", "turn") == "turn" else None
+
+
+def _steady_turn_window(run: xr.Dataset, execute_s: float) -> np.ndarray:
+    """Samples of the steady turn: after the execute, from `manoeuvre.steady_from_deg` of
+    heading change (the same default and part as the steady speed, see `_turning`) to the
+    end of the run; all False if fewer than 3 (as turning_metrics)."""
+    t = np.asarray(run["time"].values, float)
+    heading = np.asarray(run["heading"].values, float)
+    steady_from = _case_config(run).get("manoeuvre", {}).get("steady_from_deg", 360.0)
+    turned = np.abs(heading - np.interp(execute_s, t, heading))
+    steady = (t >= execute_s) & (turned >= steady_from)
+    return steady if steady.sum() >= 3 else np.zeros_like(steady)
+
+
+def track_length_m(run: xr.Dataset, start_s: float, span_s: float) -> float:
+    """Distance sailed along the track (midship x0, y0) from `start_s` for `span_s`: the
+    polyline through the samples, its ends interpolated; NaN if the run ends earlier."""
+    t = np.asarray(run["time"].values, float)
+    end = start_s + span_s
+    if t[-1] < end - 1e-9 or t[0] > start_s:
+        return math.nan
+    inner = (t > start_s) & (t < end)
+    tt = np.concatenate([[start_s], t[inner], [end]])
+    x = np.interp(tt, t, np.asarray(run["x0"].values, float))
+    y = np.interp(tt, t, np.asarray(run["y0"].values, float))
+    return float(np.sum(np.hypot(np.diff(x), np.diff(y))))
+
+
+def _zone_means(run: xr.Dataset, window: np.ndarray) -> dict[str, float]:
+    """Mean ice force per hull zone and body axis (x, y) over the window (NaN if absent)."""
+    out = {}
+    force = np.asarray(run["ice_force_zone"].values, float) if "ice_force_zone" in run else None
+    # run.nc's zone coordinate, else solver.simulate's order (the same as ZONES)
+    labels = [str(z) for z in run["zone"].values] if "zone" in run.coords else list(ZONES)
+    for zone in ZONES:
+        for k, axis in enumerate(("x", "y")):
+            value = math.nan
+            if force is not None and zone in labels:
+                value = _mean(force[window, labels.index(zone), k])
+            out[f"ice_force_{axis}_{zone}_mean_N"] = value
+    return out
+
+
 def case_metrics(run: xr.Dataset, openwater: xr.Dataset | None = None,
-                 wall_time_s: float | None = None) -> xr.Dataset:
+                 wall_time_s: float | None = None, ice: xr.Dataset | None = None) -> xr.Dataset:
     """The metrics.nc dataset of one run; `openwater` is the matching open-water run (same
-    ship and manoeuvre, ice null) for the speed loss, or None (speed loss NaN)."""
+    ship and manoeuvre, ice null) for the speed loss, or None (speed loss NaN); `ice` the
+    case's ice.nc for the coverage share (None: NaN)."""
     t0 = time.perf_counter()
     lam = float(run.attrs["scale_factor"])
     lpp = float(run.attrs["lpp_m"])
     mode = run.attrs.get("mode", "turn")
+    zigzag = zigzag_deg(run)
+    execute_s = execute_time_s(run)
     values = dict.fromkeys(METRICS, math.nan)
 
-    if mode == "turn":
+    if mode == "turn" and zigzag is None:
         turn = _turning(run)
         values.update({k: getattr(turn, k) for k in (
             "advance_m", "transfer_m", "tactical_diameter_m", "steady_turning_diameter_m",
@@ -216,7 +333,34 @@ def case_metrics(run: xr.Dataset, openwater: xr.Dataset | None = None,
     values["ice_resistance_mean_full_scale_N"] = bm.mean * lam**3
     values["ice_lateral_force_mean_N"] = _mean(_series(run, "ice_force_y", window))
     values["ice_yaw_moment_amplitude_N_m"] = _half_range(_series(run, "ice_yaw_moment", window))
-    values["heave_amplitude_m"] = _half_range(_series(run, "heave", window))
+    heave = _series(run, "heave", window)
+    values["heave_amplitude_m"] = _half_range(heave)
+    values["heave_mean_sinkage_m"] = 0.0 - _mean(heave)   # 0.0 -: no -0.0 for a still hull
+    values["heave_oscillation_amplitude_m"] = math.sqrt(2.0) * float(np.std(heave)) \
+        if len(heave) and np.all(np.isfinite(heave)) else math.nan
+    values.update(_zone_means(run, window))
+    if mode == "turn":
+        values["track_length_60s_m"] = track_length_m(run, execute_s, TRACK_TIME_S)
+    if mode == "turn" and zigzag is None:
+        steady = _steady_turn_window(run, execute_s)
+        values["ice_yaw_moment_steady_mean_N_m"] = _mean(_series(run, "ice_yaw_moment", steady))
+        values["ice_lateral_force_steady_mean_N"] = _mean(_series(run, "ice_force_y", steady))
+    lpp_over_speed_s = math.nan
+    if zigzag is not None:
+        zz = zigzag_metrics(t, run["heading"].values, execute_s, zigzag)
+        values["zigzag_first_overshoot_deg"] = zz.first_overshoot_deg
+        values["zigzag_second_overshoot_deg"] = zz.second_overshoot_deg
+        values["zigzag_time_to_second_execute_s"] = zz.time_to_second_execute_s
+        # MSC.137(76): L / V at full scale, V the approach (test) speed
+        approach = float(np.interp(execute_s, t, np.asarray(run["speed"].values, float)))
+        lpp_over_speed_s = lpp * lam / (approach * math.sqrt(lam)) if approach > 0 else math.nan
+    case = _case_config(run)
+    region_kind = None
+    if isinstance(case.get("ice"), dict):
+        region_kind = (case["ice"].get("region") or {}).get("kind")
+    coverage_window = coverage_window_s(run, execute_s, zigzag is not None, (start, end))
+    values["ice_coverage_share"], coverage_attrs = ice_coverage_share(
+        run, ice if case.get("ice") is not None else None, region_kind, coverage_window)
     for name, var in (("rudder_force_x_mean_N", "rudder_force_x"),
                       ("rudder_force_y_mean_N", "rudder_force_y"),
                       ("thrust_mean_N", "thrust"), ("torque_mean_N_m", "torque")):
@@ -229,11 +373,23 @@ def case_metrics(run: xr.Dataset, openwater: xr.Dataset | None = None,
         data[name] = xr.Variable((), np.float64(values[name]), {"units": units, "long_name": long_name})
     imo_criteria = (("imo_tactical_diameter_ok", "tactical_diameter_over_lpp", IMO_TACTICAL_OVER_LPP),
                     ("imo_advance_ok", "advance_over_lpp", IMO_ADVANCE_OVER_LPP))
+    flag_attrs = {"flag_values": np.array([-1, 0, 1], np.int8),
+                  "flag_meanings": "not_assessed fails_criterion meets_criterion"}
     for name, metric, limit in imo_criteria:
         units, long_name = METRICS[name]
         data[name] = xr.Variable((), np.int8(_flag(values[metric], limit)), {
-            "units": units, "long_name": long_name, "flag_values": np.array([-1, 0, 1], np.int8),
-            "flag_meanings": "not_assessed fails_criterion meets_criterion"})
+            "units": units, "long_name": long_name, **flag_attrs})
+    zigzag_criteria = (("imo_zigzag_10_first_overshoot_ok", "zigzag_first_overshoot_deg", 10.0, "first"),
+                       ("imo_zigzag_10_second_overshoot_ok", "zigzag_second_overshoot_deg", 10.0, "second"),
+                       ("imo_zigzag_20_first_overshoot_ok", "zigzag_first_overshoot_deg", 20.0, "first"))
+    for name, metric, check, which in zigzag_criteria:
+        units, long_name = METRICS[name]
+        limit = imo_zigzag_limit_deg(check, which, lpp_over_speed_s) if zigzag == check else math.nan
+        data[name] = xr.Variable((), np.int8(_flag_at_most(values[metric], limit)), {
+            "units": units, "long_name": long_name, **flag_attrs, "limit_deg": limit,
+            "lpp_over_speed_full_scale_s": lpp_over_speed_s})
+    data["ice_coverage_share"].attrs.update(coverage_attrs)
+    data["track_length_60s_m"].attrs["window_s"] = TRACK_TIME_S
     data["ice_resistance_sem_N"].attrs.update({
         "method": "batch means: std(batch means, ddof=1) / sqrt(n_batches)",
         "n_batches": int(bm.n_batches), "batch_length_s": float(bm.batch_length * _dt(t)),
@@ -241,7 +397,6 @@ def case_metrics(run: xr.Dataset, openwater: xr.Dataset | None = None,
         "batches_longer_than_10_tau": int(bm.batches_long_enough)})
     ds = xr.Dataset({name: data[name] for name in METRICS})
 
-    case = _case_config(run)
     attrs = {
         "title": "manoeuvre and load metrics of one case",
         "Conventions": "CF-1.10",
@@ -253,7 +408,8 @@ def case_metrics(run: xr.Dataset, openwater: xr.Dataset | None = None,
         "lpp_m": lpp,
         "averaging_start_s": float(start),
         "averaging_end_s": float(end),
-        "rudder_execute_s": execute_time_s(run),
+        "rudder_execute_s": execute_s,
+        "zigzag_deg": math.nan if zigzag is None else zigzag,
         "open_water_case_id": "" if openwater is None else str(openwater.attrs.get("case_id", "")),
         "case_config": run.attrs.get("case_config", json.dumps(case, sort_keys=True)),
     }
@@ -279,14 +435,39 @@ def read_run(path: str | Path, option: str) -> xr.Dataset:
     return run
 
 
+def read_case_ice(path: str | Path | None, run: xr.Dataset, option: str,
+                  required: bool = True) -> xr.Dataset | None:
+    """The case's ice.nc for the coverage share: None for an open-water case (any file given
+    is not read) or where none is given and not `required`; a CaseError naming `option` if
+    the case has ice and the file is missing (and `required`), unreadable, not an ice field,
+    or made from another ice section or realization."""
+    from ..ice.field_file import ice_mismatch, read_ice_file
+
+    case = _case_config(run)
+    if case.get("ice") is None or (path is None and not required):
+        return None
+    if path is None:
+        raise CaseError(option, f"case {case.get('id', '?')} has ice: give its ice.nc (python -m solver "
+                                "inject), for ice_coverage_share")
+    ice = read_ice_file(path, option)
+    differs = ice_mismatch(ice, case)
+    if differs:
+        raise CaseError(option, f"{path} was not made for case {case.get('id', '?')}: {differs}")
+    return ice
+
+
 def write_metrics(run_path: str | Path, openwater_path: str | Path | None,
-                  out_path: str | Path, names: tuple[str, str] = ("run", "openwater")) -> Path:
-    """Read run.nc (and the open-water run.nc, if any), write metrics.nc atomically. `names`:
-    what errors call the two inputs (the workflow's input names, or the CLI's arguments)."""
+                  out_path: str | Path, names: tuple[str, str, str] = ("run", "openwater", "ice"),
+                  ice_path: str | Path | None = None, ice_required: bool = False) -> Path:
+    """Read run.nc (and the open-water run.nc, if any, and the case's ice.nc), write
+    metrics.nc atomically. Without an ice.nc the coverage share is NaN, or a CaseError if
+    the case has ice and `ice_required` (the command line). `names`: what errors call the
+    three inputs (the workflow's input names, or the CLI's arguments)."""
     t0 = time.perf_counter()
     run = read_run(run_path, names[0])
     openwater = None if openwater_path is None else read_run(openwater_path, names[1])
-    ds = case_metrics(run, openwater)
+    ice = read_case_ice(ice_path, run, names[2], required=ice_required)
+    ds = case_metrics(run, openwater, ice=ice)
     ds.attrs["provenance_wall_time_s"] = round(time.perf_counter() - t0, 3)
     return write_netcdf(ds, out_path)
 

@@ -42,8 +42,16 @@ DOCUMENTED = {
     "imo_advance_ok": "1", "ice_resistance_mean_N": "N", "ice_resistance_peak_N": "N",
     "ice_resistance_sem_N": "N", "ice_lateral_force_mean_N": "N",
     "ice_yaw_moment_amplitude_N_m": "N m", "heave_amplitude_m": "m",
+    "heave_mean_sinkage_m": "m", "heave_oscillation_amplitude_m": "m",
     "rudder_force_x_mean_N": "N", "rudder_force_y_mean_N": "N", "thrust_mean_N": "N",
-    "torque_mean_N_m": "N m",
+    "torque_mean_N_m": "N m", "ice_yaw_moment_steady_mean_N_m": "N m",
+    "ice_lateral_force_steady_mean_N": "N",
+    **{f"ice_force_{axis}_{zone}_{side}_mean_N": "N" for zone in ("bow", "midship", "stern")
+       for side in ("port", "starboard") for axis in ("x", "y")},
+    "track_length_60s_m": "m", "ice_coverage_share": "1", "zigzag_first_overshoot_deg": "deg",
+    "zigzag_second_overshoot_deg": "deg", "zigzag_time_to_second_execute_s": "s",
+    "imo_zigzag_10_first_overshoot_ok": "1", "imo_zigzag_10_second_overshoot_ok": "1",
+    "imo_zigzag_20_first_overshoot_ok": "1",
 }
 
 

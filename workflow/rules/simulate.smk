@@ -36,6 +36,7 @@ rule metrics:
     input:
         unpack(openwater_run),
         run="results/{study}/{case}/run.nc",
+        ice="results/{study}/{case}/ice.nc",
     output:
         "results/{study}/{case}/metrics.nc",
     log:
