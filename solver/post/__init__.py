@@ -4,7 +4,8 @@ Reads only the files of earlier stages (run.nc, metrics.nc) and the case configs
 Snakemake inside, so it runs from a notebook as well as from the workflow's scripts.
 """
 
-from .collect import collect, ensemble_statistics, t_quantile
+from .collect import collect
+from .intervals import ensemble_statistics, paired_difference, t_quantile, welch_difference
 from .metrics import (
                       BatchMeans,
                       batch_means_sem,
@@ -15,5 +16,5 @@ from .metrics import (
 )
 
 __all__ = ["BatchMeans", "batch_means_sem", "case_metrics", "collect", "ensemble_statistics",
-           "integrated_autocorrelation_time", "matching_open_water", "t_quantile",
-           "write_metrics"]
+           "integrated_autocorrelation_time", "matching_open_water", "paired_difference",
+           "t_quantile", "welch_difference", "write_metrics"]

@@ -5,7 +5,8 @@ Layout (summary.nc):
 
 * dimensions `case` and `realization` (always present, size >= 1). Cases that differ only
   in their `id` and `realization` are realizations of one case: they share one `case`
-  entry, labelled by the id of the member with the lowest realization, and sit at the
+  entry, labelled by the id of the member with the lowest realization without its
+  `-r<realization>` suffix (`rudder-35deg-r0` -> `rudder-35deg`), and sit at the
   index of their realization on `realization` (coordinate: the realization numbers found).
   `case_id` (case, realization) names each member's own id ("" where a realization is
   missing, its metrics NaN, flags -1);
@@ -34,6 +35,18 @@ Layout (summary.nc):
   (Student t interval, mean +- t(0.975, n-1) s / sqrt(n) over the n finite values);
   `n_realizations` (case) counts each case's members.
 
+* on `case`, the ice coverage of the manoeuvre: `ice_coverage_share_min` (the lowest
+  `ice_coverage_share` over the realizations) and `ice_coverage_below_full` (int8: 1 where
+  it is below 1, 0 where every realization stayed in the ice, -1 not assessed: open water,
+  or metrics.nc without the share);
+* given the study, its sweeps' answer (solver.post.sweep_differences): on dimension
+  `difference`, one entry per sweep, neighbouring pair and headline metric, coordinates
+  `sweep`, `parameter`, `from_value`, `to_value`, `from_case`, `to_case`, `metric`,
+  `metric_units`, variables `difference_mean`, `difference_ci95_low`, `difference_ci95_high`,
+  `difference_min_resolvable`, `difference_min_detectable_power80`, `difference_resolved`,
+  `difference_paired` (int8), `difference_n`, `difference_dof`; the same table as
+  summary-differences.csv.
+
 summary.csv: one row per (case, realization) member, columns `case`, `realization`,
 `case_id`, `reference_case`, the swept parameters (the `__` names, as on summary.nc), then
 each metric under its unit-named metrics.nc name.
@@ -43,6 +56,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import time
 from pathlib import Path
 
@@ -55,7 +69,9 @@ from ..errors import CaseError
 from ..io import write_netcdf
 from ..provenance import provenance_attrs
 from ..ship.fsicr import model_scale_resistance_n
+from .intervals import ensemble_statistics, t_quantile  # noqa: F401 (their old home)
 from .metrics import FLAGS, METRICS
+from .sweep_differences import differences_dataset, differences_table, sweep_differences
 
 # summary variable -> (units, long_name) of the FSICR comparison values, each on `case`
 FSICR = {
@@ -68,44 +84,6 @@ FSICR = {
     "fsicr_brash_thickness_full_scale_m": ("m", "FSICR input H_M: brash thickness in mid channel, "
                                                 "full scale"),
 }
-
-
-def t_quantile(p: float, df: int) -> float:
-    """Quantile of Student's t distribution (no SciPy): bisection on the CDF, the CDF by
-    Simpson's rule on the density; good to ~1e-6 for df >= 1, p in (0.5, 0.9999)."""
-    if df < 1:
-        return math.nan
-    logc = math.lgamma((df + 1) / 2) - math.lgamma(df / 2) - 0.5 * math.log(df * math.pi)
-
-    def cdf(x):
-        # integrate in u = atan(s) so that heavy tails (df = 1) are smooth
-        u = np.linspace(0.0, math.atan(x), 2001)
-        s = np.tan(u)
-        f = np.exp(logc - (df + 1) / 2 * np.log1p(s * s / df)) / np.cos(u) ** 2
-        h = u[1] - u[0]
-        return 0.5 + h / 3 * (f[0] + f[-1] + 4 * f[1:-1:2].sum() + 2 * f[2:-1:2].sum())
-
-    lo, hi = 0.0, 1.0
-    while cdf(hi) < p:
-        hi *= 2.0
-    for _ in range(60):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if cdf(mid) < p else (lo, mid)
-    return 0.5 * (lo + hi)
-
-
-def ensemble_statistics(values) -> tuple[float, float, float, int]:
-    """(mean, low, high, n) of the 95 % Student t interval over the finite values."""
-    x = np.asarray(values, float)
-    x = x[np.isfinite(x)]
-    n = len(x)
-    if n == 0:
-        return math.nan, math.nan, math.nan, 0
-    mean = float(x.mean())
-    if n == 1:
-        return mean, math.nan, math.nan, 1
-    half = t_quantile(0.975, n - 1) * float(x.std(ddof=1)) / math.sqrt(n)
-    return mean, mean - half, mean + half, n
 
 
 def _lookup(case: dict, dotted: str):
@@ -136,8 +114,17 @@ def group_realizations(case_ids, cases: dict[str, dict]) -> dict[str, dict[int, 
             keys.setdefault(key, label)
             groups[label] = {}
         groups[label][real] = cid
-    # label each group by its lowest realization's id
-    return {members[min(members)]: dict(sorted(members.items())) for members in groups.values()}
+    out: dict[str, dict[int, str]] = {}
+    for members in groups.values():
+        lowest = members[min(members)]
+        label = case_label(lowest, min(members))
+        out[label if label not in out and label not in cases else lowest] = dict(sorted(members.items()))
+    return out
+
+
+def case_label(case_id: str, realization: int) -> str:
+    """The id without its realization suffix `-r<realization>` (rudder-35deg-r0 -> rudder-35deg)."""
+    return re.sub(rf"-r{int(realization)}$", "", case_id)
 
 
 def _fsicr_values(case: dict) -> tuple[dict[str, float], str]:
@@ -152,18 +139,20 @@ def _fsicr_values(case: dict) -> tuple[dict[str, float], str]:
             "fsicr_brash_thickness_full_scale_m": r.inputs["brash_thickness_m"]}, ""
 
 
-def _case_groups(labels: list[str], groups: dict[str, list[str]]) -> dict[str, list[str]]:
-    """The summary's case labels in each part of the study (Study.groups, whose case ids are
-    unique), in study order; a part that holds none is left out."""
-    known = set(labels)
-    held = {name: [cid for cid in ids if cid in known] for name, ids in groups.items()}
+def _case_groups(label_of: dict[str, str], groups: dict[str, list[str]]) -> dict[str, list[str]]:
+    """The summary's case labels in each part of the study (Study.groups: case ids, each
+    realization's own), in study order; a part that holds none is left out.
+    `label_of`: case id -> its case label."""
+    held = {name: list(dict.fromkeys(label_of[cid] for cid in ids if cid in label_of))
+            for name, ids in groups.items()}
     return {name: ids for name, ids in held.items() if ids}
 
 
-def _study_variables(labels: list[str], first: dict[str, dict], study: Study) -> tuple[dict, dict, dict]:
+def _study_variables(labels: list[str], first: dict[str, dict], study: Study,
+                     label_of: dict[str, str]) -> tuple[dict, dict, dict]:
     """What the report shows of the study (see the module docstring): coordinates, FSICR
     variables and attributes. `first`: each label's case (its lowest realization's)."""
-    groups, sweeps = _case_groups(labels, study.groups), study.config.get("sweeps") or {}
+    groups, sweeps = _case_groups(label_of, study.groups), study.config.get("sweeps") or {}
     group_of = {label: name for name, held in groups.items() for label in held}
     names = list(groups)
     fsicr = [_fsicr_values(first[lab]) for lab in labels]
@@ -196,12 +185,15 @@ def _param_column(values: list):
 
 
 def collect(metrics_paths: dict[str, str | Path], cases: dict[str, dict], swept: list[str],
-            out_nc: str | Path, out_csv: str | Path, study: Study | None = None) -> xr.Dataset:
-    """Gather metrics.nc files into summary.nc and summary.csv; returns the summary.
+            out_nc: str | Path, out_csv: str | Path, study: Study | None = None,
+            out_differences_csv: str | Path | None = None) -> xr.Dataset:
+    """Gather metrics.nc files into summary.nc, summary.csv and the sweeps' differences
+    (`out_differences_csv`, by default summary-differences.csv beside `out_csv`); returns the
+    summary.
 
     `study`, the Study the cases come from, adds its parts, the FSICR values of its hulls,
-    and its name, description and config (see the module docstring); cases made by hand
-    come without one.
+    its name, description and config, and its sweeps' differences (see the module
+    docstring); cases made by hand come without one.
     """
     t0 = time.perf_counter()
     ids = [cid for cid in cases if cid in metrics_paths] + \
@@ -224,7 +216,7 @@ def collect(metrics_paths: dict[str, str | Path], cases: dict[str, dict], swept:
         for real, cid in groups[label].items():
             member_ids[i, ri[real]] = cid
             with xr.open_dataset(metrics_paths[cid]) as m:
-                if cid == label:
+                if real == min(groups[label]):
                     twins[i] = str(m.attrs.get("open_water_case_id", ""))
                 for name in METRICS:
                     if name in m:
@@ -240,7 +232,8 @@ def collect(metrics_paths: dict[str, str | Path], cases: dict[str, dict], swept:
         attrs = {"units": units, "long_name": long_name, **var_attrs.get(name, {})}
         data[name] = xr.Variable(("case", "realization"), arrays[name], attrs)
     coords = {
-        "case": ("case", np.array(labels, dtype=object), {"long_name": "case id (lowest realization's)"}),
+        "case": ("case", np.array(labels, dtype=object),
+                 {"long_name": "case label: the lowest realization's id without its -r<k> suffix"}),
         "realization": ("realization", np.array(reals, np.int32),
                         {"units": "1", "long_name": "ice-field realization index"}),
         "case_id": (("case", "realization"), member_ids, {"long_name": "id of each realization's case"}),
@@ -257,7 +250,8 @@ def collect(metrics_paths: dict[str, str | Path], cases: dict[str, dict], swept:
     }
     study_attrs = {}
     if study is not None:
-        study_coords, study_data, study_attrs = _study_variables(labels, first, study)
+        label_of = {cid: label for label, members in groups.items() for cid in members.values()}
+        study_coords, study_data, study_attrs = _study_variables(labels, first, study, label_of)
         coords.update(study_coords)
         data.update(study_data)
     for dotted in swept:
@@ -280,6 +274,9 @@ def collect(metrics_paths: dict[str, str | Path], cases: dict[str, dict], swept:
                                                 ("ci95_high", "95 % t-interval high end"))):
                 ds[f"{name}_{suffix}"] = xr.Variable("case", stats[:, k], {
                     "units": units, "long_name": f"{long_name}: {what}"})
+    ds.update(_coverage_variables(arrays.get("ice_coverage_share"), first, labels))
+    if study is not None:
+        ds = ds.merge(_differences(study, groups, first, labels, arrays, ri))
     ds.attrs = {"title": "study summary: metrics of every case", "Conventions": "CF-1.10",
                 "swept_parameters": json.dumps(list(swept)),
                 "realizations": json.dumps(reals)}
@@ -287,13 +284,55 @@ def collect(metrics_paths: dict[str, str | Path], cases: dict[str, dict], swept:
     ds.attrs.update(provenance_attrs("cpu (numpy)", time.perf_counter() - t0))
 
     write_netcdf(ds, out_nc)
-    table = summary_table(ds, swept)
     out_csv = Path(out_csv)
-    out_csv.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out_csv.with_name(f".{out_csv.name}.tmp")
-    table.to_csv(tmp, index=False, float_format="%.10g")
-    tmp.replace(out_csv)
+    _write_csv(summary_table(ds, swept), out_csv)
+    _write_csv(differences_table(ds), out_csv.with_name(f"{out_csv.stem}-differences.csv")
+               if out_differences_csv is None else Path(out_differences_csv))
     return ds
+
+
+def _write_csv(table: pd.DataFrame, path: Path) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.tmp")
+    table.to_csv(tmp, index=False, float_format="%.10g")
+    tmp.replace(path)
+
+
+def _coverage_variables(share: np.ndarray | None, first: dict[str, dict], labels: list[str]) -> dict:
+    """Each case's lowest `ice_coverage_share` over its realizations, and the flag of a case
+    whose hull left the ice (share below 1) in any realization (-1: not assessed, open water
+    or no share recorded)."""
+    lowest = np.full(len(labels), np.nan)
+    if share is not None:
+        for i, label in enumerate(labels):
+            finite = share[i][np.isfinite(share[i])]
+            if first[label].get("ice") is not None and len(finite):
+                lowest[i] = finite.min()
+    flag = np.where(np.isfinite(lowest), (lowest < 1.0).astype(np.int8), np.int8(-1)).astype(np.int8)
+    return {
+        "ice_coverage_share_min": xr.Variable("case", lowest, {
+            "units": "1", "long_name": "lowest ice_coverage_share over the case's realizations "
+                                       "(NaN: open water or not recorded)"}),
+        "ice_coverage_below_full": xr.Variable("case", flag, {
+            "units": "1", "long_name": "the hull was out of the ice (with the margin) for part of the "
+                                       "manoeuvre in some realization: ice_coverage_share < 1",
+            "flag_values": np.array([-1, 0, 1], np.int8),
+            "flag_meanings": "not_assessed full_coverage below_full_coverage"}),
+    }
+
+
+def _differences(study: Study, groups: dict[str, dict[int, str]], first: dict[str, dict],
+                 labels: list[str], arrays: dict[str, np.ndarray], ri: dict[int, int]) -> xr.Dataset:
+    """The sweeps' neighbouring differences (solver.post.sweep_differences) on `difference`."""
+    label_of = {cid: label for label, members in groups.items() for cid in members.values()}
+    held = _case_groups(label_of, study.groups)
+    sweeps = {name: dict(sweep["parameters"]) for name, sweep in (study.config.get("sweeps") or {}).items()
+              if name in held}
+    index = {label: i for i, label in enumerate(labels)}
+    metrics = {name: {label: arrays[name][index[label]] for label in labels}
+               for name in arrays if name not in FLAGS}
+    table = sweep_differences(sweeps, held, first, metrics, {n: METRICS[n][0] for n in metrics})
+    return differences_dataset(table)
 
 
 def summary_table(ds: xr.Dataset, swept: list[str]) -> pd.DataFrame:

@@ -45,12 +45,14 @@ rule metrics:
 
 
 rule collect:
-    """All cases' metrics in one dataset and table (summary.nc, summary.csv)."""
+    """All cases' metrics in one dataset and table (summary.nc, summary.csv), and the
+    sweeps' neighbouring differences (in summary.nc and summary-differences.csv)."""
     input:
         expand("results/{{study}}/{case}/metrics.nc", case=CASES),
     output:
         nc="results/{study}/summary.nc",
         csv="results/{study}/summary.csv",
+        differences="results/{study}/summary-differences.csv",
     log:
         "results/{study}/logs/collect.log",
     params:
