@@ -46,3 +46,8 @@ comparisons:
     unit: N m
     values:
       - {label: study's CFD-DEM (virtual disk), value: 1.761, primary: true}
+
+# Floe counts the study gives for its fields (STUDY.md: "about 7 540 floes" for R; none for S
+# and E). The report says where a case's field holds more, and why.
+floe_counts:
+  - {reference_cases: [R-15, R-25, R-35], n_floes: 7540, label: "about 7 540 floes"}

@@ -171,20 +171,25 @@ def _moving_average(t, x, span_s):
     return out
 
 
-def histories(runs: dict[str, list[xr.Dataset]]) -> bytes:
+def histories(runs: dict[str, list[xr.Dataset]], open_water: frozenset[str] = frozenset()) -> bytes:
     """Time histories (two columns of panels); ice loads as recorded (thin) and their
-    moving average over SMOOTH_S (thick)."""
-    rows = math.ceil(len(HISTORIES) / 2)
-    fig, axes = plt.subplots(rows, 2, figsize=(12, 2.3 * rows), sharex=True)
-    for p, (name, ylabel, smooth) in enumerate(HISTORIES):
+    moving average over SMOOTH_S (thick). The cases in `open_water` have no ice: they are
+    left out of the ice panels, which are left out when every case is open water."""
+    iced = [label for label in runs if label not in open_water]
+    panels = [h for h in HISTORIES if iced or not h[0].startswith("ice_")]
+    rows = math.ceil(len(panels) / 2)
+    fig, axes = plt.subplots(rows, 2, figsize=(12, 2.3 * rows), sharex=True, squeeze=False)
+    for p, (name, ylabel, smooth) in enumerate(panels):
         ax = axes.flat[p]
         for k, (label, members) in enumerate(runs.items()):
             color = COLORS[k % len(COLORS)]
+            if name.startswith("ice_") and label in open_water:
+                continue
             for j, run in enumerate(members):
                 if name not in run:
                     continue
                 t, v = run["time"].values, np.asarray(run[name].values, float)
-                lab = label if (j == 0 and p == 0) else None
+                lab = label if (j == 0 and p == 0) else None   # panel 0 (speed) has every case
                 if smooth:
                     _envelope(ax, t, v, color)
                     ts, vs = _thin(t, _moving_average(t, v, SMOOTH_S))
@@ -195,7 +200,12 @@ def histories(runs: dict[str, list[xr.Dataset]]) -> bytes:
         if ex is not None:
             ax.axvline(ex, color="0.4", ls=":", lw=1)
         ax.set_ylabel(ylabel, fontsize=9)
-    for ax in axes[-1]:
+    for ax in list(axes.flat)[len(panels):]:
+        ax.set_visible(False)
+    for col in range(2):
+        # the lowest panel drawn in each column carries the time axis
+        ax = [a for a in axes[:, col] if a.get_visible()][-1]
+        ax.xaxis.set_tick_params(labelbottom=True)
         ax.set_xlabel("time (s)")
     handles, labels = axes.flat[0].get_legend_handles_labels()
     fig.legend(handles, labels, loc="upper center", ncol=min(len(labels), 6),
@@ -233,3 +243,57 @@ def _first_execute(runs):
             if run.attrs.get("mode") == "turn" and "rudder_execute_s" in run.attrs:
                 return float(run.attrs["rudder_execute_s"])
     return None
+
+
+def sweep_panels(panels: list[dict], ncols: int = 3) -> bytes:
+    """A grid of one panel per headline metric against a swept parameter. Each panel:
+    {"title", "xlabel", "ylabel", "ticks": [(x, text)] or None (numeric axis), "series":
+    [{"label", "points": [(x, values by realization)], "means": [(x, mean, low, high)]}],
+    "published": [(x, value, label)]}. Realizations are small dots (jittered sideways on a
+    categorical axis), the mean a larger marker with its 95 % interval as an error bar
+    (none where the interval is NaN), published values open diamonds."""
+    n = len(panels)
+    cols = min(n, ncols)
+    rows = math.ceil(n / cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(4.3 * cols, 3.4 * rows), squeeze=False)
+    for p, panel in enumerate(panels):
+        ax = axes.flat[p]
+        ticks = panel.get("ticks")
+        nser = len(panel["series"])
+        for k, series in enumerate(panel["series"]):
+            color = COLORS[k % len(COLORS)]
+            # series side by side on a categorical axis, so their bars do not hide each other
+            shift = 0.12 * (k - (nser - 1) / 2) if ticks else 0.0
+            for x, values in series["points"]:
+                v = np.asarray(values, float)
+                v = v[np.isfinite(v)]
+                off = np.linspace(-0.05, 0.05, len(v)) if ticks and len(v) > 1 else np.zeros(len(v))
+                ax.plot(x + shift + off, v, ls="none", marker="o", ms=3.5, color=color, alpha=0.45)
+            xs = np.array([m[0] for m in series["means"]], float) + shift
+            mean = np.array([m[1] for m in series["means"]], float)
+            low = np.array([m[2] for m in series["means"]], float)
+            high = np.array([m[3] for m in series["means"]], float)
+            yerr = np.vstack([mean - low, high - mean])
+            yerr = np.where(np.isfinite(yerr), yerr, 0.0)
+            ax.errorbar(xs, mean, yerr=yerr, color=color, marker="s", ms=5.5, lw=1.2, capsize=4,
+                        label=series["label"] or None)
+        for x, value, label in panel.get("published", []):
+            ax.plot(x, value, ls="none", marker="D", ms=7, mfc="none", mec="black", mew=1.3,
+                    label=f"published: {label}")
+        if ticks:
+            ax.set_xticks([x for x, _ in ticks], [t for _, t in ticks])
+            ax.set_xlim(min(x for x, _ in ticks) - 0.5, max(x for x, _ in ticks) + 0.5)
+        else:
+            # the whole sweep on the axis, also where a metric is missing at its ends
+            xs = [x for series in panel["series"] for x, _ in series["points"]]
+            pad = 0.08 * (max(xs) - min(xs)) or 0.5
+            ax.set_xlim(min(xs) - pad, max(xs) + pad)
+        ax.set_title(panel["title"], fontsize=10)
+        ax.set_xlabel(panel["xlabel"], fontsize=9)
+        ax.set_ylabel(panel["ylabel"], fontsize=9)
+        if any(s["label"] for s in panel["series"]) or panel.get("published"):
+            ax.legend(fontsize=7.5, loc="best")
+    for ax in list(axes.flat)[n:]:
+        ax.set_visible(False)
+    fig.tight_layout()
+    return png(fig)

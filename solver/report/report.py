@@ -143,6 +143,35 @@ class Summary:
             return 0.5 * float(self.ds[f"{name}_ci95_high"].values[i] - self.ds[f"{name}_ci95_low"].values[i])
         return math.nan
 
+    def members_values(self, label, name) -> np.ndarray:
+        """The metric of each realization of the case (NaN where missing)."""
+        return np.asarray(self.ds[name].values[self.index(label)], float).ravel()
+
+    def interval(self, label, name) -> tuple[float, float, float]:
+        """(mean, low, high) over realizations as collect wrote them; one realization: its
+        value and NaN."""
+        i = self.index(label)
+        if self.multi and f"{name}_ci95_low" in self.ds:
+            return (self.value(label, name), float(self.ds[f"{name}_ci95_low"].values[i]),
+                    float(self.ds[f"{name}_ci95_high"].values[i]))
+        return self.value(label, name), math.nan, math.nan
+
+    def coverage(self, label) -> tuple[int, float]:
+        """(ice_coverage_below_full flag, lowest share); (-1, NaN) where not recorded."""
+        if "ice_coverage_below_full" not in self.ds:
+            return -1, math.nan
+        i = self.index(label)
+        return (int(self.ds["ice_coverage_below_full"].values[i]),
+                float(self.ds["ice_coverage_share_min"].values[i]))
+
+    def differences(self, sweep: str) -> list[dict]:
+        """The entries of dimension `difference` of one sweep, as collect wrote them."""
+        if "difference" not in self.ds.dims:
+            return []
+        names = [n for n in self.ds.variables if self.ds[n].dims == ("difference",)]
+        return [{n: self.ds[n].values[k] for n in names}
+                for k in range(self.ds.sizes["difference"]) if str(self.ds["sweep"].values[k]) == sweep]
+
     def flag(self, label, name) -> int:
         v = np.asarray(self.ds[name].values[self.index(label)]).ravel()
         v = v[v >= 0]
@@ -191,7 +220,8 @@ def _cell(summary: Summary, label: str, name: str, unit: str, sem: float | None 
 def _overview(summary: Summary, group_of: dict[str, str]) -> dict:
     headers = ["case", "study case", "mode", "section", "tactical diameter (m)",
                "tactical diameter / Lpp", "steady speed (m/s)", "speed loss (%)",
-               "mean ice resistance (N)", "mean thrust (N)", "IMO tactical diameter", "IMO advance"]
+               "mean ice resistance (N)", "mean thrust (N)", "IMO tactical diameter", "IMO advance",
+               "hull in ice (share of the manoeuvre)"]
     rows = []
     for label in summary.labels:
         sem = summary.value(label, "ice_resistance_sem_N")
@@ -204,8 +234,28 @@ def _overview(summary: Summary, group_of: dict[str, str]) -> dict:
                      _cell(summary, label, "ice_resistance_mean_N", "N", sem),
                      _cell(summary, label, "thrust_mean_N", "N"),
                      fmt_flag(summary.flag(label, "imo_tactical_diameter_ok")),
-                     fmt_flag(summary.flag(label, "imo_advance_ok"))])
+                     fmt_flag(summary.flag(label, "imo_advance_ok")),
+                     _coverage_cell(summary, label)])
     return {"headers": headers, "rows": rows}
+
+
+def _coverage_cell(summary: Summary, label: str) -> str:
+    flag, share = summary.coverage(label)
+    if flag == 1:
+        return f"⚠ {100 * share:.1f} %"
+    return "100 %" if flag == 0 else "—"
+
+
+def coverage_warnings(summary: Summary, labels: list[str]) -> list[str]:
+    """One warning per case whose hull left the ice (collect's ice_coverage_below_full)."""
+    out = []
+    for label in labels:
+        flag, share = summary.coverage(label)
+        if flag == 1:
+            out.append(f"{label}: the hull (with its margin) was inside the ice for {100 * share:.1f} % "
+                       "of the manoeuvre only (lowest over its realizations); its metrics measure the "
+                       "field's edge as well as the floes.")
+    return out
 
 
 def _fsicr_value(summary: Summary, label: str) -> dict | None:
@@ -287,6 +337,106 @@ def _group_table(summary: Summary, labels: list[str]) -> tuple[dict, list[str]]:
     return {"headers": headers, "rows": rows}, no_twin
 
 
+# short titles of the headline metrics in the sweep figures and difference tables
+HEADLINE_TITLES = {
+    "tactical_diameter_m": "tactical diameter", "advance_m": "advance", "steady_speed_m_s": "steady speed",
+    "speed_loss_pct": "speed loss against open water", "ice_resistance_mean_N": "mean ice resistance",
+    "ice_yaw_moment_steady_mean_N_m": "mean ice yaw moment, steady turn",
+    "zigzag_first_overshoot_deg": "first overshoot angle",
+    "zigzag_second_overshoot_deg": "second overshoot angle",
+    "zigzag_time_to_second_execute_s": "time to the second execute",
+}
+
+
+def _title(summary: Summary, metric: str) -> str:
+    return HEADLINE_TITLES.get(metric) or str(summary.ds[metric].attrs.get("long_name", metric))
+
+
+def _published_points(reference: dict, metric: str, refcase: str) -> list[tuple[float, str]]:
+    return [(float(v["value"]), v["label"]) for comp in reference.get("comparisons", [])
+            if comp["metric"] == metric and comp["reference_case"] == refcase for v in comp["values"]]
+
+
+def _sweep_figures(group: dict, summary: Summary, reference: dict) -> list[dict]:
+    """Per swept parameter, one grid: a panel per headline metric (those collect compared
+    for this sweep) against the parameter; the other parameters, if any, as series."""
+    metrics = list(dict.fromkeys(str(r["metric"]) for r in summary.differences(group["name"])))
+    labels, figs = group["cases"], []
+    for dotted in group["parameters"]:
+        coord = dotted.replace(".", "__")
+        others = [p.replace(".", "__") for p in group["parameters"] if p != dotted]
+        values = list(dict.fromkeys(summary.coord(label, coord) for label in labels))
+        numeric = all(isinstance(v, (int, float, np.number)) and not isinstance(v, bool) for v in values)
+        x_of = {v: float(v) if numeric else float(k) for k, v in enumerate(values)}
+        unit = summary.ds[coord].attrs.get("units", "") if coord in summary.ds.coords else ""
+        panels = []
+        for metric in metrics:
+            series: dict[str, dict] = {}
+            published = []
+            for label in labels:
+                key = ", ".join(f"{o.replace('__', '.')} = {summary.coord(label, o)}" for o in others)
+                entry = series.setdefault(key, {"label": key, "points": [], "means": []})
+                x = x_of[summary.coord(label, coord)]
+                entry["points"].append((x, summary.members_values(label, metric)))
+                entry["means"].append((x, *summary.interval(label, metric)))
+                refcase = str(summary.coord(label, "reference_case"))
+                published += [(x, v, lab) for v, lab in _published_points(reference, metric, refcase)]
+            m_unit = summary.ds[metric].attrs.get("units", "")
+            panels.append({"title": _title(summary, metric),
+                           "ylabel": f"{_title(summary, metric)} ({m_unit})",
+                           "xlabel": dotted + (f" ({unit})" if unit else ""),
+                           "ticks": None if numeric else [(x_of[v], str(v)) for v in values],
+                           "series": list(series.values()), "published": published})
+        if panels:
+            figs.append({"src": _data_uri(figures.sweep_panels(panels)),
+                         "alt": f"headline metrics against {dotted}, {group['title']}",
+                         "caption": f"Headline metrics against {dotted}. Small dots: each realization "
+                                    "(ice field); squares: their mean with its 95 % t-interval (no bar: "
+                                    "one realization); open diamonds: the reference study's published "
+                                    "value, where the project has one (data/reference/published.yaml)."})
+    return figs
+
+
+def _difference_rows(summary: Summary, sweep: str) -> list[dict]:
+    rows = []
+    for r in summary.differences(sweep):
+        unit = str(r["metric_units"])
+        n, paired = int(r["difference_n"]), bool(int(r["difference_paired"]))
+        defined = math.isfinite(float(r["difference_ci95_low"]))
+        interval = (f"{fmt(r['difference_ci95_low'], unit)} to {fmt(r['difference_ci95_high'], unit)}"
+                    if defined else "undefined (n = 1)" if n == 1 else "— (no values)" if n == 0 else "—")
+        rows.append({"parameter": str(r["parameter"]),
+                     "change": f"{r['from_value']} → {r['to_value']}",
+                     "metric": _title(summary, str(r["metric"])), "unit": unit,
+                     "difference": fmt(r["difference_mean"], unit), "interval": interval,
+                     "paired": "paired" if paired else "unpaired (Welch)",
+                     "resolved": "yes" if int(r["difference_resolved"]) else "no",
+                     "min_resolvable": fmt(r["difference_min_resolvable"], unit),
+                     "power80": fmt(r["difference_min_detectable_power80"], unit), "n": n})
+    return rows
+
+
+def _floe_notes(summary: Summary, labels: list[str], ice_cache, reference: dict) -> list[str]:
+    """Where a case's field holds more floes than the reference study's count for it, say so
+    and why (data/reference/published.yaml `floe_counts`)."""
+    counts = {case: item for item in reference.get("floe_counts", []) for case in item["reference_cases"]}
+    notes = []
+    for label in labels:
+        item = counts.get(str(summary.coord(label, "reference_case")))
+        members = summary.members(label)
+        ice = ice_cache.get(members[0]) if members else None
+        if item is None or ice is None:
+            continue
+        n = int(ice.attrs.get("n_floes", ice.sizes.get("floe", 0)))
+        if n > item["n_floes"]:
+            area = ice.attrs.get("region_area_m2")
+            where = f" over {float(area):,.0f} m²" if area is not None else ""
+            notes.append(f"{label}: its field holds {n:,} floes{where}, more than the reference study's "
+                         f"{item['label']}: the field was enlarged to hold the whole manoeuvre with 2 beams "
+                         "of ice beyond the hull.")
+    return notes
+
+
 def _data_uri(png: bytes) -> str:
     return "data:image/png;base64," + base64.b64encode(png).decode("ascii")
 
@@ -320,13 +470,17 @@ def _group_figures(group, summary: Summary, runs_cache, ice_cache) -> list[dict]
                      "alt": f"trajectories in each case's own ice field, {group['title']}",
                      "caption": "Each case in its own ice field (floes at the run's last snapshot, "
                                 "or as injected where the run has none)."})
-    figs.append({"src": _data_uri(figures.histories(runs)), "alt": f"time histories, {group['title']}",
+    open_water = frozenset(label for label in runs if int(summary.coord(label, "open_water", 0)))
+    figs.append({"src": _data_uri(figures.histories(runs, open_water)),
+                 "alt": f"time histories, {group['title']}",
                  "caption": "Time histories; dotted: rudder execute. Heading counter-clockwise "
                             "from earth +x (a starboard turn decreases it); rudder angle positive "
                             "to starboard; lateral ice force and rudder force along body y (to "
                             "port); ice yaw moment counter-clockwise positive; heave of the centre "
-                            "of gravity, up positive. Ice loads: the light band is the signal as "
-                            f"recorded, the line its {figures.SMOOTH_S:g} s moving average."})
+                            "of gravity, up positive."
+                            + ("" if len(open_water) == len(runs) else
+                               f" Ice loads (open-water cases left out): the light band is the signal "
+                               f"as recorded, the line its {figures.SMOOTH_S:g} s moving average.")})
     return figs
 
 
@@ -395,13 +549,20 @@ def render_report(summary_nc, case_files: dict[str, dict], out_html, published_y
     for g in groups:
         table, no_twin = _group_table(summary, g["cases"])
         anchor = f"group-{_anchor(g['name'])}"
+        sweep = g["name"] not in ("cases", "other")
         sections.append({**g, "anchor": anchor, "table": table, "no_twin": no_twin,
+                         "sweep_figures": _sweep_figures(g, summary, reference) if sweep else [],
+                         "differences": _difference_rows(summary, g["name"]) if sweep else [],
+                         "warnings": coverage_warnings(summary, g["cases"]),
+                         "floe_notes": _floe_notes(summary, g["cases"], ice_cache, reference),
                          "figures": _group_figures(g, summary, runs_cache, ice_cache)})
 
     toc = [{"anchor": "overview", "title": "Overview", "children": []},
            {"anchor": "validation", "title": "Comparison with the published study", "children": []}]
     toc += [{"anchor": s["anchor"], "title": s["title"],
-             "children": [{"anchor": f"{s['anchor']}-metrics", "title": "Metrics"}]} for s in sections]
+             "children": ([{"anchor": f"{s['anchor']}-answer", "title": "The sweep's answer"}]
+                          if s["sweep_figures"] or s["differences"] else [])
+             + [{"anchor": f"{s['anchor']}-metrics", "title": "Metrics"}]} for s in sections]
     toc += [{"anchor": "model-limits", "title": "The model and what it leaves out", "children": []},
             {"anchor": "provenance", "title": "Provenance", "children": [
                 {"anchor": "provenance-runs", "title": "Runs"},
@@ -431,6 +592,7 @@ def render_report(summary_nc, case_files: dict[str, dict], out_html, published_y
         n_cases=len(summary.labels), n_realizations=summary.ds.sizes.get("realization", 1),
         scale_factor=scale, css=(HERE / "style.css").read_text(), toc=toc,
         overview=_overview(summary, group_of), validation=_validation(summary, reference),
+        coverage_warnings=coverage_warnings(summary, summary.labels),
         reference={"source_title": " ".join(reference["source"]["title"].split()),
                    "source_method": reference["source"].get("method", ""),
                    "transcribed_from": reference["source"].get("transcribed_from", "")},
