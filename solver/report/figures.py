@@ -288,6 +288,11 @@ def sweep_panels(panels: list[dict], ncols: int = 3) -> bytes:
             xs = [x for series in panel["series"] for x, _ in series["points"]]
             pad = 0.08 * (max(xs) - min(xs)) or 0.5
             ax.set_xlim(min(xs) - pad, max(xs) + pad)
+        if not any(np.isfinite(np.asarray(v, float)).any() for series in panel["series"]
+                   for _, v in series["points"]):
+            ax.text(0.5, 0.5, "not reached in these runs", transform=ax.transAxes, ha="center",
+                    va="center", color="0.4", fontsize=9)
+            ax.set_yticks([])
         ax.set_title(panel["title"], fontsize=10)
         ax.set_xlabel(panel["xlabel"], fontsize=9)
         ax.set_ylabel(panel["ylabel"], fontsize=9)
