@@ -6,7 +6,7 @@
 The parametric hull's own fine mesh (HullForm's default 121 x 41 grid, about 20 000
 triangles) is written as a binary STL, as a user would export it (solver.ship.build's
 parametric_hull_surface, written by trimesh), and given to the case as `ship.hull_mesh`;
-panel_mesh simplifies it for the flow panels.
+panel_mesh resamples it onto the parametric panel layout (solver.ship.resample).
 
 Velocities: the hull's disturbance flow (solver.flow.panels.HullPanels, every source
 summed) for a surge, sway and yaw motion (u, v, r) = (1 m/s, 0.3 m/s, 0.05 rad/s) at probe
@@ -136,7 +136,7 @@ def main() -> None:
     user, user_panels = velocities(dict(ship, hull_mesh=str(stl)), rho, n_length, n_girth, points)
     finer, finer_panels = velocities(ship, rho, round(1.5 * n_length), round(1.5 * n_girth), points)
     results = {"stl_triangles": len(t), "probes": len(points),
-               "user_mesh": compare("user STL, simplified", user, ref, offset, user_panels),
+               "user_mesh": compare("user STL, resampled", user, ref, offset, user_panels),
                "parametric_1.5x": compare("parametric, 1.5 x the panels", finer, ref, offset, finer_panels)}
 
     timing = out / "timing.json"

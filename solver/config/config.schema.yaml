@@ -459,9 +459,9 @@ $defs:
         description: >
           A user's hull mesh (STL, OBJ, PLY or OFF; metres, x forward from the aft
           perpendicular, y to port, z up from the keel) in place of the parametric hull:
-          closed, consistently wound, with a closed waterline at the draught. The DEM meets
-          it as it is; the flow panels are a simplification of it to the parametric hull's
-          panel count.
+          closed, consistently wound, with a closed waterline at the draught, each waterline
+          up to it one hull with one port and one starboard side at every station. The DEM
+          meets it as it is; the flow panels resample it onto the parametric hull's layout.
       stem_angle_deg: {type: number, minimum: 15, maximum: 90, default: 60}
       waterline_angle_deg: {type: number, minimum: 10, maximum: 60, default: 30}
       vertical_damping_ratio:

@@ -11,10 +11,9 @@ from __future__ import annotations
 import dataclasses
 from functools import lru_cache
 
-import fast_simplification
 import numpy as np
 import trimesh
-from trimesh import grouping, intersections
+from trimesh import grouping
 
 from ..errors import CaseError
 from .estimate import estimate_coefficients
@@ -23,6 +22,7 @@ from .hydrostatics import hydrostatics
 from .mesh_io import check_waterline, read_mesh
 from .mmg import MMGShip
 from .open_water import WageningenB
+from .resample import resampled_panel_mesh
 from .ship import Ship
 
 
@@ -50,20 +50,13 @@ def parametric_panel_count(n_length: int, n_girth: int) -> int:
 
 
 def panel_mesh(ship_cfg: dict, rho: float, n_length: int, n_girth: int):
-    """A coarse hull mesh for the flow panels (hull frame).
-
-    A user's mesh is simplified (quadric decimation, fast-simplification) to the parametric
-    panel mesh's triangle count, so the panel solve costs what the parametric hull's does
-    whatever the file's resolution; then cut at the waterline, so that the panels end on
-    it as the parametric hull's do (the panels keep the triangles below it, solver.flow.panels)."""
+    """A coarse hull mesh for the flow panels (hull frame): n_length + 1 stations by the
+    waterlines of 2 n_girth + 1 levels. A user's mesh is resampled onto the parametric
+    hull's layout (solver.ship.resample), so its panels are laid out, and cost, as the
+    parametric hull's are whatever the file's resolution."""
     if ship_cfg["hull_mesh"]:
         v, t = user_hull(ship_cfg)
-        target = parametric_panel_count(n_length, n_girth)
-        if len(t) > target:
-            v, t = fast_simplification.simplify(v, t, target_count=target)
-        v, t = intersections.slice_faces_plane(v, t, plane_normal=[0.0, 0.0, -1.0],
-                                               plane_origin=[0.0, 0.0, ship_cfg["draught_m"]])[:2]
-        return np.asarray(v, float), np.asarray(t, np.int32)
+        return resampled_panel_mesh(v, t, ship_cfg["draught_m"], n_length, n_girth, ship_cfg["hull_mesh"])
     form, _ = _parametric_hull(ship_cfg["lpp_m"], ship_cfg["lwl_m"], ship_cfg["beam_m"],
                                ship_cfg["draught_m"], ship_cfg["mass_kg"] / rho,
                                ship_cfg["stem_angle_deg"], ship_cfg["waterline_angle_deg"])

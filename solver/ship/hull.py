@@ -111,8 +111,7 @@ class HullForm:
     # --- mesh
     def mesh(self, midbody_fraction: float | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Closed, outward-oriented mesh: both sides, the transom, and the deck."""
-        zs = self.depth_m * (1.0 - np.cos(np.linspace(0.0, math.pi / 2, self.n_z)))  # fine near keel
-        zs = np.unique(np.concatenate([zs, [self.draught_m]]))
+        zs = waterline_levels(self.depth_m, self.draught_m, self.n_z)
         us = np.linspace(0.0, 1.0, self.n_u)
         rows = []
         for z in zs:
@@ -122,37 +121,7 @@ class HullForm:
             y[-1] = 0.0
             rows.append(np.column_stack([x, y, np.full_like(x, z)]))
         grid = np.array(rows)                           # (nz, nu, 3), port side
-        nz, nu = grid.shape[:2]
-        port = grid.reshape(-1, 3)
-        stbd = port * np.array([1.0, -1.0, 1.0])
-        vertices = np.vstack([port, stbd])
-        off = nz * nu
-
-        def idx(j, i, side=0):
-            return side * off + j * nu + i
-
-        tris = []
-        for j in range(nz - 1):
-            for i in range(nu - 1):
-                a, b, c, d = idx(j, i), idx(j, i + 1), idx(j + 1, i + 1), idx(j + 1, i)
-                tris += [[a, b, c], [a, c, d]]          # port: normal towards +y
-                a, b, c, d = (idx(j, i, 1), idx(j, i + 1, 1), idx(j + 1, i + 1, 1), idx(j + 1, i, 1))
-                tris += [[a, c, b], [a, d, c]]          # starboard: mirrored
-        for j in range(nz - 1):                         # transom (i = 0), facing aft
-            a, b, c, d = idx(j, 0), idx(j + 1, 0), idx(j + 1, 0, 1), idx(j, 0, 1)
-            tris += [[a, b, c], [a, c, d]]
-        for i in range(nu - 1):                         # bottom seam is closed by y = 0 at z = 0
-            a, b, c, d = idx(0, i), idx(0, i + 1), idx(0, i + 1, 1), idx(0, i, 1)
-            tris += [[a, c, b], [a, d, c]]
-        last = nu - 1
-        for j in range(nz - 1):                         # stem seam (y = 0 on both sides)
-            a, b, c, d = idx(j, last), idx(j + 1, last), idx(j + 1, last, 1), idx(j, last, 1)
-            tris += [[a, c, b], [a, d, c]]
-        for i in range(nu - 1):                         # deck (j = nz - 1), facing up
-            a, b, c, d = idx(nz - 1, i), idx(nz - 1, i + 1), idx(nz - 1, i + 1, 1), idx(nz - 1, i, 1)
-            tris += [[a, b, c], [a, c, d]]
-        # The quads above are wound clockwise seen from outside; turn them all outward.
-        return vertices, np.array(tris, dtype=np.int32)[:, ::-1].copy()
+        return grid_mesh(grid, grid * np.array([1.0, -1.0, 1.0]))
 
     def solve_displacement(self) -> HullForm:
         """Set the midbody length so the volume below T is the target displacement. The
@@ -172,6 +141,50 @@ class HullForm:
                 break
         self.midbody_fraction = b
         return self
+
     def hydrostatics(self) -> Hydrostatics:
         v, t = self.mesh()
         return hydrostatics(v, t, self.draught_m)
+
+
+def waterline_levels(depth_m: float, draught_m: float, n_z: int) -> np.ndarray:
+    """Heights above the keel (m) of the hull grid's waterlines: n_z from the keel to the
+    deck, cosine-spaced (fine near the keel, where the bilge turns), and the draught."""
+    zs = depth_m * (1.0 - np.cos(np.linspace(0.0, math.pi / 2, n_z)))
+    return np.unique(np.concatenate([zs, [draught_m]]))
+
+
+def grid_mesh(port: np.ndarray, stbd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The outward mesh of a hull grid: port and starboard points (waterlines, stations, 3),
+    waterlines from the keel up and stations from aft forward; quads between neighbours on
+    each side, closed by the transom (first station), the keel seam (first waterline), the
+    stem seam (last station) and the deck (last waterline)."""
+    nz, nu = port.shape[:2]
+    vertices = np.vstack([port.reshape(-1, 3), stbd.reshape(-1, 3)])
+    off = nz * nu
+
+    def idx(j, i, side=0):
+        return side * off + j * nu + i
+
+    tris = []
+    for j in range(nz - 1):
+        for i in range(nu - 1):
+            a, b, c, d = idx(j, i), idx(j, i + 1), idx(j + 1, i + 1), idx(j + 1, i)
+            tris += [[a, b, c], [a, c, d]]          # port: normal towards +y
+            a, b, c, d = (idx(j, i, 1), idx(j, i + 1, 1), idx(j + 1, i + 1, 1), idx(j + 1, i, 1))
+            tris += [[a, c, b], [a, d, c]]          # starboard: mirrored
+    for j in range(nz - 1):                         # transom (i = 0), facing aft
+        a, b, c, d = idx(j, 0), idx(j + 1, 0), idx(j + 1, 0, 1), idx(j, 0, 1)
+        tris += [[a, b, c], [a, c, d]]
+    for i in range(nu - 1):                         # bottom seam is closed by y = 0 at z = 0
+        a, b, c, d = idx(0, i), idx(0, i + 1), idx(0, i + 1, 1), idx(0, i, 1)
+        tris += [[a, c, b], [a, d, c]]
+    last = nu - 1
+    for j in range(nz - 1):                         # stem seam (y = 0 on both sides)
+        a, b, c, d = idx(j, last), idx(j + 1, last), idx(j + 1, last, 1), idx(j, last, 1)
+        tris += [[a, c, b], [a, d, c]]
+    for i in range(nu - 1):                         # deck (j = nz - 1), facing up
+        a, b, c, d = idx(nz - 1, i), idx(nz - 1, i + 1), idx(nz - 1, i + 1, 1), idx(nz - 1, i, 1)
+        tris += [[a, b, c], [a, c, d]]
+    # The quads above are wound clockwise seen from outside; turn them all outward.
+    return vertices, np.array(tris, dtype=np.int32)[:, ::-1].copy()

@@ -1,5 +1,5 @@
 """A user's hull mesh: read from STL, OBJ and PLY to the parametric hull's volume, each broken
-kind refused in one line naming its check, and simplified for the flow panels."""
+kind refused in one line naming its check, and resampled for the flow panels."""
 
 import copy
 
@@ -183,8 +183,8 @@ def test_the_parametric_panel_count(quick):
         assert len(t) == parametric_panel_count(n_length, n_girth)
 
 
-def test_a_fine_user_mesh_is_simplified_for_the_panels_only(quick, hull_surface, tmp_path):
-    """The panels get about the parametric count, cut at the waterline; the DEM's contact
+def test_a_fine_user_mesh_is_resampled_for_the_panels_only(quick, hull_surface, tmp_path):
+    """The panels get the parametric count (up to the forefoot), below the waterline; the DEM's contact
     mesh stays the file's."""
     case = quick.cases["rudder-35deg"]
     path = tmp_path / "hull.stl"
@@ -197,6 +197,6 @@ def test_a_fine_user_mesh_is_simplified_for_the_panels_only(quick, hull_surface,
     assert pv[pt][..., 2].max() <= ship["draught_m"] + 1e-9
     qv, qt = panel_mesh(case["ship"], 997.0, n_length, n_girth)
     user, parametric = (len(submerged_panels(v - waterline, t)[2]) for v, t in ((pv, pt), (qv, qt)))
-    assert user == pytest.approx(parametric, rel=0.25)
+    assert abs(user - parametric) <= 2
     v, t = hull_mesh(ship, 997.0)
     assert len(t) == len(hull_surface[1])
