@@ -16,7 +16,7 @@ import trimesh
 from trimesh import grouping
 
 from ..errors import CaseError
-from .estimate import estimate_coefficients
+from .estimate import HOLTROP_CP_FITTED, MIDSHIP_COEFFICIENT, estimate_coefficients
 from .hull import HullForm
 from .hydrostatics import hydrostatics
 from .mesh_io import check_waterline, read_mesh
@@ -93,8 +93,24 @@ def parametric_hull_surface(case: dict) -> tuple[np.ndarray, np.ndarray]:
     return np.array(mesh.vertices), np.array(mesh.faces)
 
 
+def check_fullness(ship_cfg: dict, volume_m3: float) -> None:
+    """The hull's prismatic coefficient C_P = V / (Lpp B T C_M) within what the MMG estimate's
+    Holtrop & Mennen thrust deduction is defined for, C_P < 1 (solver.ship.estimate): a box
+    (C_B = 1) would give it a complex value."""
+    cb = volume_m3 / (ship_cfg["lpp_m"] * ship_cfg["beam_m"] * ship_cfg["draught_m"])
+    cp = cb / MIDSHIP_COEFFICIENT
+    if not cp < 1.0:
+        where = "ship.hull_mesh" if ship_cfg["hull_mesh"] else "ship.mass_kg"
+        lo, hi = HOLTROP_CP_FITTED
+        raise CaseError(where, f"the hull's block coefficient V / (Lpp B T) is {cb:.3f}, a prismatic "
+                        f"coefficient C_P = C_B / {MIDSHIP_COEFFICIENT:g} of {cp:.3f}; the propulsion "
+                        f"estimate (Holtrop & Mennen 1982 thrust deduction) allows C_P < 1 only, "
+                        f"C_B < {MIDSHIP_COEFFICIENT:g} (fitted on C_P {lo:g} to {hi:g})")
+
+
 def mmg_from_case(case: dict, hydro, design_speed: float) -> MMGShip:
     cfg, rho = case["ship"], case["water"]["density_kg_m3"]
+    check_fullness(cfg, hydro.volume_m3)
     prop, rudder = cfg["propeller"], cfg["rudder"]
     coeffs, _ = estimate_coefficients(
         cfg["lpp_m"], cfg["beam_m"], cfg["draught_m"], hydro.volume_m3, hydro.wetted_surface_m2,

@@ -40,6 +40,12 @@ from __future__ import annotations
 import math
 
 ITTC_NU_FRESH_15C_M2_S = 1.1386e-6   # ITTC 7.5-02-01-03 (2011): fresh water at 15 deg C
+MIDSHIP_COEFFICIENT = 0.99           # C_M of a full form: C_P = C_B / C_M
+# Holtrop & Mennen (1982), "An approximate power prediction method", Int. Shipbuilding
+# Progress 29(335): their regressions were fitted on C_P 0.55 to 0.85 (0.73 to 0.85 for
+# tankers and bulk carriers); the study's hull (C_P 0.87) extrapolates a little. The
+# thrust deduction's (1 - C_P + 0.0225 lcb)^0.01762 is defined only for C_P < 1 (lcb = 0).
+HOLTROP_CP_FITTED = (0.55, 0.85)
 
 
 def ittc57_friction(reynolds: float) -> float:
@@ -58,7 +64,8 @@ def holtrop_thrust_deduction(lwl, beam, draught, propeller_diameter, cp, lcb_pct
 
 def estimate_coefficients(lpp, beam, draught, displacement, wetted_surface, lwl,
                           propeller_diameter, rudder_area, rudder_span, design_speed,
-                          rho=997.0, nu=ITTC_NU_FRESH_15C_M2_S, midship_coefficient=0.99):
+                          rho=997.0, nu=ITTC_NU_FRESH_15C_M2_S,
+                          midship_coefficient=MIDSHIP_COEFFICIENT):
     """The non-dimensional MMG set (a dict of MMGShip field values) and the intermediate
     figures (resistance, form factor) for the record."""
     L, B, d = lpp, beam, draught

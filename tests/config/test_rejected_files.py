@@ -7,13 +7,16 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
+import xarray as xr
 import yaml
 
 from solver.cli import main
 
 from helpers.cases import FIELD
 from helpers.commands import ROOT
+from helpers.meshes import box_mesh, write_stl_ascii
 
 SMALL_ICE = {"shape": "square", "side_m": 0.4, "thickness_m": 0.05, "concentration": 0.1,
              "region": FIELD}
@@ -141,6 +144,25 @@ def test_simulate_ice_needed_but_not_given(capsys, work):
     folder, f = work
     reject(capsys, folder, ["simulate", str(f["case"]), "-o", str(folder / "out.nc")],
            "--ice", "this case has ice")
+
+
+@pytest.mark.parametrize("length_m,refused", [(7.571, True), (7.571 * 0.985, False)])
+def test_simulate_a_box_hull(capsys, work, length_m, refused):
+    """A closed box as ship.hull_mesh: C_B = V / (Lpp B T) = 1 made the Holtrop thrust
+    deduction complex (the issue's TypeError mid-run); it is refused before the run. A box
+    0.985 Lpp long (C_B = 0.985, C_P = 0.995) still runs, and ends in no
+    complex number."""
+    folder, f = work
+    mesh = folder / "box.stl"
+    write_stl_ascii(mesh, *box_mesh((0.0, -0.5465, 0.0), (length_m, 0.5465, 0.8)))
+    case = write_case(folder / "box.yaml", ice=None, ship={"hull_mesh": str(mesh)})
+    argv = ["simulate", str(case), "--ice", str(f["ow_ice"]), "-o", str(folder / "box.nc")]
+    if refused:
+        reject(capsys, folder, argv, "ship.hull_mesh", "block coefficient V / (Lpp B T) is 1.000",
+               "allows C_P < 1 only, C_B < 0.99 (fitted on C_P 0.55 to 0.85)")
+    else:
+        assert main(argv) == 0
+        assert np.isfinite(xr.load_dataset(folder / "box.nc")["x0"].values).all()
 
 
 # --- -o of inject, simulate, metrics --------------------------------------------------------

@@ -83,7 +83,9 @@ def test_heave_and_pitch_settle_on_their_hydrostatic_springs(ship):
 
 
 def test_a_user_mesh_replaces_the_hull(paper, tmp_path):
-    """A box hull from an OBJ file: its own volume and waterplane, exactly."""
+    """A box hull from an OBJ file: its own volume and waterplane, exactly. Lpp is 5 % longer
+    than the box, so that C_B = 0.952 lies where the MMG estimate is defined (a box of
+    C_B = 1 is refused: tests/config/test_rejected_files.py)."""
     L, B, D, T = 7.0, 1.0, 0.8, 0.45
     v = np.array([[x, y, z] for x in (0, L) for y in (-B / 2, B / 2) for z in (0, D)])
     quads = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
@@ -91,7 +93,7 @@ def test_a_user_mesh_replaces_the_hull(paper, tmp_path):
     path.write_text("".join(f"v {a} {b} {c}\n" for a, b, c in v)
                     + "".join(f"f {a + 1} {b + 1} {c + 1} {d + 1}\n" for a, b, c, d in quads))
     case = copy.deepcopy(paper.cases["V2"])
-    case["ship"].update(hull_mesh=str(path), lpp_m=L, beam_m=B, draught_m=T)
+    case["ship"].update(hull_mesh=str(path), lpp_m=1.05 * L, beam_m=B, draught_m=T)
     ship = ship_from_case(case)
     assert ship.hydro.volume_m3 == pytest.approx(L * B * T, rel=1e-12)
     assert ship.hydro.waterplane_area_m2 == pytest.approx(L * B, rel=1e-12)
