@@ -131,6 +131,38 @@ def _find_lattice(floes: FloeSet, n_target: int, theta0: float, rng, ice: dict):
         scale = max(scale_min, scale * 0.998)
 
 
+def _most_sites(shape: FloeShape, lattice, scale: float, region: Rect, theta0: float) -> int:
+    """At most how many sites of the lattice (turned by theta0, scaled by `scale` or more)
+    hold a floe wholly inside the region, whatever the lattice's offset: the packing's sites
+    (lattice_sites) can be no more. For each basis point the centres of whole floes lie in
+    the region less the floe's extents there, a W x H rectangle. The lattice is a set of
+    rows along any of its primitive vectors a: rows h = cell / |a| apart, of which at most
+    floor(w / h) + 1 meet the rectangle (w its width across a), each holding at most
+    floor(L / |a|) + 1 sites on the longest chord L along a; the least over a = a1, a2,
+    a1 + a2, a1 - a2."""
+    c, s = math.cos(theta0), math.sin(theta0)
+    a1, a2 = (scale * np.array([c * v[0] - s * v[1], s * v[0] + c * v[1]]) for v in (lattice.a1, lattice.a2))
+    cell = abs(a1[0] * a2[1] - a1[1] * a2[0])
+    total = 0
+    for _, _, dtheta in lattice.basis:
+        outline = shape.outline(0.0, 0.0, theta0 + dtheta)
+        w_x = region.width_x - float(np.ptp(outline[..., 0]))
+        w_y = region.width_y - float(np.ptp(outline[..., 1]))
+        if w_x < 0.0 or w_y < 0.0:
+            continue
+        best = math.inf
+        for a in (a1, a2, a1 + a2, a1 - a2):
+            length = float(np.hypot(*a))
+            ux, uy = abs(a[0]) / length, abs(a[1]) / length
+            chord = min(w_x / ux if ux > 0 else math.inf, w_y / uy if uy > 0 else math.inf)
+            across = w_x * uy + w_y * ux
+            # 1e-9: a ratio that is whole in exact arithmetic must not round down
+            rows = math.floor(across * length / cell + 1e-9) + 1
+            best = min(best, rows * (math.floor(chord / length + 1e-9) + 1))
+        total += best
+    return total
+
+
 def check_ice(ice: dict) -> tuple[FloeShape, Rect, Rect | None, str]:
     """Checks that need no packing: shape and size, region, fit, cover granularity, the
     floe count (MAX_FLOES), the random-placement limit and the densest lattice's cover.
@@ -164,15 +196,18 @@ def check_ice(ice: dict) -> tuple[FloeShape, Rect, Rect | None, str]:
                         f"{shape.kind}s reaches here; allowed range 0.01 to {limit:.4g} "
                         "(ice.packing.method: lattice packs denser)")
     if method == "lattice":
-        # The densest lattice over the whole free area: an upper bound on what the packing
-        # reaches, which also loses the floes cut by the region's edges.
+        # Two upper bounds on what the packing reaches, the smaller taken: the densest
+        # lattice's cover of the free area, and the whole floes its rows can hold (the
+        # floes cut by the region's edges are lost; _most_sites).
         lattice = shape_lattice(shape)
         scale = _densest_scale(lattice, CLEARANCE_FRACTION * shape.circumradius_m)
         reach = lattice.cover(shape.area_m2) / scale ** 2 * free
-        if target > reach:
+        most = _most_sites(shape, lattice, scale, region, math.radians(ice["orientation_deg"]))
+        if target > reach or n_floes > most:
+            reach = min(reach, most * shape.area_m2 / region.area_m2)
             raise CaseError("ice.concentration", f"{target:g} is above what lattice packing of "
-                            f"{shape.kind}s can reach here (the densest lattice, less the "
-                            "ice-free patch); allowed range 0.01 to "
+                            f"{shape.kind}s can reach here (whole floes of the densest lattice "
+                            "in the region, less the ice-free patch); allowed range 0.01 to "
                             f"{math.floor(reach * 1e4) / 1e4:g}")
     return shape, region, patch, method
 

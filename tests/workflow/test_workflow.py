@@ -73,7 +73,7 @@ def test_bad_config_stops_before_any_job(tmp_path):
 
 def test_impossible_case_is_refused_before_any_job(tmp_path):
     """The cheap feasibility bounds (solver.ice.injector.check_ice) run in the workflow's
-    config parsing: a concentration above the densest lattice stops `snakemake -n` too."""
+    config parsing: a concentration above the whole floes of the densest lattice stops `snakemake -n` too."""
     config = yaml.safe_load(QUICK.read_text())
     config["cases"]["V1"]["ice"]["concentration"] = 1.0  # beyond the densest square lattice
     bad = tmp_path / "bad.yaml"
@@ -84,8 +84,9 @@ def test_impossible_case_is_refused_before_any_job(tmp_path):
         assert proc.returncode != 0
         errors = [line for line in proc.stderr.splitlines() if line.startswith("error: ")]
         assert errors == ["error: config: cases.V1.ice.concentration: 1 is above what lattice "
-                          "packing of squares can reach here (the densest lattice, less the "
-                          "ice-free patch); allowed range 0.01 to 0.9994"], proc.stderr
+                          "packing of squares can reach here (whole floes of the densest lattice "
+                          "in the region, less the ice-free patch); allowed range 0.01 to "
+                          "0.9769"], proc.stderr
         assert not (work / "results").exists()
 
 
