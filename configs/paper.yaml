@@ -31,15 +31,12 @@ base:
     thickness_m: 0.0492         # 1.452 m full scale
     concentration: 0.40
     orientation_spread_deg: 360  # brash: floes turned at random
-    # The field holds the whole 35 deg turn (path x ~ -4..45 m, y ~ +1..-42 m); 56 m x 54 m
-    # at 40 % is 7560 floes, the study's "about 7 540". The 15 and 25 deg turns may leave it
-    # before 180 deg of heading. See docs/model.md#the-reference-studys-settings
-    region:
-      kind: field
-      x_min_m: -6.0
-      x_max_m: 50.0
-      y_min_m: -48.0
-      y_max_m: 6.0
+    # One field for the whole R sweep: every hull point of the 15, 25 and 35 deg turns, from
+    # the execute to 360 deg of heading, 2 beams and 2 m inside it (`python -m solver extent
+    # configs/paper.yaml --sweep rudder`), with ice from x = -6 m for the approach as in the
+    # study. 76 m x 66 m at 40 % is 12 540 floes, more than the study's "about 7 540": its
+    # 56 m x 54 m field let the ship out mid-turn. See docs/model.md#the-reference-studys-settings
+    region: {kind: field, x_min_m: -6.0, x_max_m: 70.0, y_min_m: -60.0, y_max_m: 6.0}
     # Kept clear around the hull at the start (Lpp 7.571 m, B 1.093 m, midship at 0).
     ice_free_patch: {x_min_m: -4.5, x_max_m: 4.5, y_min_m: -1.0, y_max_m: 1.0}
   # Contact parameters are stated only for V1; S and R use V1's (the study states none).
@@ -110,14 +107,26 @@ sweeps:
     description: "S: floe shape at 10 % cover, 0.02 m thick, 0.042 m2 per floe."
     reference_case: "S-{ice.shape}"
     overrides:
-      ice: {side_m: null, area_m2: 0.042, thickness_m: 0.02, concentration: 0.10}
+      ice:
+        side_m: null
+        area_m2: 0.042
+        thickness_m: 0.02
+        concentration: 0.10
+        # the 35 deg turn's field (`python -m solver extent ... --sweep shape`): 7 620 floes
+        region: {kind: field, x_min_m: -6.0, x_max_m: 58.0, y_min_m: -44.0, y_max_m: 6.0}
     parameters:
       ice.shape: [circle, square, triangle]
   modulus:
     description: "E: Young's modulus (model-scale values for 1, 4, 6 GPa); stiffness from E."
     reference_case: "E-{contact.youngs_modulus_MPa}"
     overrides:
-      ice: {shape: circle, side_m: null, diameter_m: 0.2314, thickness_m: 0.02, concentration: 0.10}
+      ice:
+        shape: circle
+        side_m: null
+        diameter_m: 0.2314
+        thickness_m: 0.02
+        concentration: 0.10
+        region: {kind: field, x_min_m: -6.0, x_max_m: 58.0, y_min_m: -44.0, y_max_m: 6.0}  # as S's
       contact: {stiffness_from: modulus}
     parameters:
       contact.youngs_modulus_MPa: [33.889, 133.556, 203.335]
@@ -126,3 +135,18 @@ sweeps:
     reference_case: "R-{manoeuvre.rudder_angle_deg}"
     parameters:
       manoeuvre.rudder_angle_deg: [15, 25, 35]
+  # Not in the study: the IMO zig-zags (MSC.137(76)) in the R field's ice and in open water.
+  # A zig-zag ends once its second overshoot is known (or at duration_s, a cap).
+  zigzag:
+    description: "Zig-zag 10/10 and 20/20 in the R field's ice (40 %, 0.4 m squares)."
+    overrides:
+      # the zig-zags' track (`python -m solver extent configs/paper.yaml --sweep zigzag`)
+      ice: {region: {kind: field, x_min_m: -6.0, x_max_m: 133.0, y_min_m: -31.0, y_max_m: 10.0}}
+      manoeuvre: {duration_s: 300}
+    parameters:
+      manoeuvre.zigzag_deg: [10, 20]
+  zigzag_openwater:
+    description: The zig-zags in open water, the baselines of the zig-zag sweep.
+    overrides: {ice: null, manoeuvre: {duration_s: 300}}
+    parameters:
+      manoeuvre.zigzag_deg: [10, 20]

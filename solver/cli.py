@@ -176,6 +176,29 @@ def _fsicr(args) -> None:
         print(f"{key}: {value:.6g}" if isinstance(value, float) else f"{key}: {value}")
 
 
+def _extent(args) -> None:
+    from .ice.injector import floe_shape
+    from .post.field_extent import sweep_extent
+
+    study = load_study(args.study_file)
+    sweeps = [g for g in study.groups if g != "cases"]
+    if args.sweep not in sweeps:
+        raise CaseError("--sweep", f"{args.sweep!r} is not a sweep of {args.study_file}; "
+                        f"allowed values: {', '.join(sweeps) or '(none)'}")
+    cases = [study.cases[cid] for cid in study.groups[args.sweep]
+             if study.cases[cid].get("realization", 0) == 0]
+    union, field = sweep_extent(cases, args.allowance_m)
+    print(f"open water, execute to the window's end: x {union.x_min_m:.2f} .. {union.x_max_m:.2f} m, "
+          f"y {union.y_min_m:.2f} .. {union.y_max_m:.2f} m ({len(cases)} cases)")
+    region = {"kind": "field", "x_min_m": field.x_min_m, "x_max_m": field.x_max_m,
+              "y_min_m": field.y_min_m, "y_max_m": field.y_max_m}
+    print("region: {" + ", ".join(f"{k}: {v}" for k, v in region.items()) + "}")
+    ice = cases[0].get("ice")
+    if ice is not None:
+        n = ice["concentration"] * field.area_m2() / floe_shape(ice).area_m2
+        print(f"area {field.area_m2():.0f} m2: about {n:.0f} floes at concentration {ice['concentration']:g}")
+
+
 def _verb(verbs, name: str, run, summary: str, description: str, epilog: str | None = None):
     """A verb's parser, which runs `run(args)`."""
     p = verbs.add_parser(name, help=summary, description=description, epilog=epilog)
@@ -223,6 +246,15 @@ def parser() -> argparse.ArgumentParser:
               "reproduces and its ice field's realization; or print one case in full.")
     p.add_argument("study_file", metavar="STUDY.yaml", help="study config")
     p.add_argument("--show", metavar="ID", help="print this case, defaults filled, as YAML")
+    p = _verb(verbs, "extent", _extent, "the ice field a sweep's manoeuvres need",
+              "Run each case of the sweep without ice (ship equations only) and print the field "
+              "that holds every hull waterline point from the rudder execute to the end of the "
+              "metrics window, with 2 beams and an allowance for the paths in ice beyond it "
+              "(solver.post.field_extent); metrics.nc's ice_coverage_share checks it in ice.")
+    p.add_argument("study_file", metavar="STUDY.yaml", help="study config")
+    p.add_argument("--sweep", required=True, metavar="NAME", help="sweep of the study")
+    p.add_argument("--allowance-m", type=float, default=2.0, metavar="M",
+                   help="beyond the 2-beam margin, for the paths in ice (default 2 m)")
     p = _verb(verbs, "calibrate-ship", _calibrate_ship, "calibrate the ship to the open-water turn",
               "Fit the propeller pitch ratio to the self-propulsion point and the rudder area and "
               "X'_vr to the open-water turn's tactical diameter and steady speed "
