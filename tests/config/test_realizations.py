@@ -167,8 +167,9 @@ def test_paper_study_runs_three_fields_but_one_for_v1():
     assert study.realizations == 3
     assert "V1" in cases and cases["V1"]["realization"] == 0
     assert {"V2", "openwater-15deg", "openwater-25deg"} <= set(cases)
-    ice_sweeps = [c for name in ("shape", "modulus", "rudder") for c in study.groups[name]]
-    assert len(ice_sweeps) == 9 * 3 and len(cases) == 4 + 27
+    ice_sweeps = [c for name in ("shape", "modulus", "rudder", "zigzag") for c in study.groups[name]]
+    # V1, V2, 2 open-water turns, 2 open-water zig-zags; 11 ice cases on 3 fields each
+    assert len(ice_sweeps) == 11 * 3 and len(cases) == 6 + 33
     assert not any("half-step" in c for c in cases)      # moved to configs/convergence.yaml
 
 

@@ -158,8 +158,8 @@ def test_study_concentration_beyond_the_densest_lattice(tmp_path, capsys):
     study = quick_study()
     study["cases"]["V1"]["ice"]["concentration"] = 1.0
     refused_study(tmp_path, capsys, study, "error: cases.V1.ice.concentration: 1 is above what lattice "
-                  "packing of squares can reach here (the densest lattice, less the ice-free "
-                  "patch); allowed range 0.01 to 0.9994")
+                  "packing of squares can reach here (whole floes of the densest lattice in the "
+                  "region, less the ice-free patch); allowed range 0.01 to 0.9769")
 
 
 def test_study_field_of_too_many_floes(tmp_path, capsys):

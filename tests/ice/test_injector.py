@@ -165,7 +165,8 @@ def test_paper_fields_reach_their_targets_without_overlap(paper_fields):
         assert shapely.contains(region_polygon(ds), polys).all(), case
 
 
-def test_paper_R_field_has_about_the_studys_floe_count(paper_fields):
-    """The study had about 7 540 floes of 0.4 m at 40 %; the config's 56 m x 54 m field."""
+def test_paper_R_field_is_its_area_at_40_percent(paper_fields):
+    """The R field, 76 m x 66 m (sized to hold the R sweep's turns; the study's "about 7 540
+    floes" made 56 m x 54 m, which the 15 and 25 deg turns left): 5016 x 0.40 / 0.16 floes."""
     n = paper_fields["rudder-35deg"].attrs["n_floes"]
-    assert abs(n - 7540) / 7540 < 0.01
+    assert n == round(76 * 66 * 0.40 / 0.16) == 12540

@@ -221,9 +221,9 @@ def test_collect_writes_the_paired_differences_of_a_sweep(tmp_path):
         assert math.isnan(float(s.difference_ci95_low[k])) and int(s.difference_n[k]) == 1
         metrics = [str(m) for m, sw in zip(s.metric.values, s.sweep.values) if sw == "rudder"]
         assert metrics == [n for n in TURN_HEADLINE if n in s]
+        shares = s.ice_coverage_share.values if "ice_coverage_share" in s else np.full((4, 3), np.nan)
         assert list(s.ice_coverage_below_full.values) == [
-            -1 if "ice_coverage_share" not in s else int(np.nanmin(s.ice_coverage_share.values[i]) < 1)
-            for i in range(4)]
+            -1 if not np.isfinite(shares[i]).any() else int(np.nanmin(shares[i]) < 1) for i in range(4)]
         table = pd.read_csv(tmp_path / "summary-differences.csv", keep_default_na=False, na_values=[""])
         assert len(table) == s.sizes["difference"]
         for name in ("difference_mean", "difference_ci95_low", "difference_min_resolvable",

@@ -49,7 +49,8 @@ def test_command_line_realizations_without_a_configfile_override_the_paper_study
     ids = planned(proc, "inject")
     assert "V1" in ids and "V1-r0" not in ids and "V2" in ids
     assert [c for c in ids if c.startswith("rudder-35deg")] == ["rudder-35deg-r0", "rudder-35deg-r1"]
-    assert len(ids) == 4 + 9 * 2          # V1, V2, two open-water turns; 9 ice sweep cases x 2
+    # V1, V2, two open-water turns and two zig-zags; 11 ice sweep cases x 2
+    assert len(ids) == 6 + 11 * 2
 
 
 @pytest.mark.slow

@@ -101,7 +101,8 @@ def test_summary_has_every_case_with_units_and_parameters(quick_study):
     assert sorted(ds.case.values.tolist()) == sorted(cases)
     for name, var in ds.data_vars.items():
         assert var.attrs.get("units"), name
-        assert var.dims[:1] == ("case",), name
+        # the cases' values, or the sweeps' differences (solver.post.sweep_differences)
+        assert var.dims[:1] == (("difference",) if name.startswith("difference_") else ("case",)), name
     for coord in ("ice__shape", "contact__youngs_modulus_MPa", "manoeuvre__rudder_angle_deg",
                   "reference_case"):
         assert coord in ds.coords
