@@ -253,8 +253,7 @@ def parser() -> argparse.ArgumentParser:
               "(solver.post.field_extent); metrics.nc's ice_coverage_share checks it in ice.")
     p.add_argument("study_file", metavar="STUDY.yaml", help="study config")
     p.add_argument("--sweep", required=True, metavar="NAME", help="sweep of the study")
-    p.add_argument("--allowance-m", type=float, default=2.0, metavar="M",
-                   help="beyond the 2-beam margin, for the paths in ice (default 2 m)")
+    p.add_argument("--allowance-m", type=float, default=2.0, metavar="M", help="for the paths in ice (2 m)")
     p = _verb(verbs, "calibrate-ship", _calibrate_ship, "calibrate the ship to the open-water turn",
               "Fit the propeller pitch ratio to the self-propulsion point and the rudder area and "
               "X'_vr to the open-water turn's tactical diameter and steady speed "

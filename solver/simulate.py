@@ -30,42 +30,10 @@ from .provenance import provenance_attrs
 from .ship.build import panel_mesh, ship_from_case
 from .ship.manoeuvre import Manoeuvre, step_ship
 from .ship.ship import Ship, ShipState
+from .variables import RUN_SERIES as SERIES  # name: (units, long_name)
 
-ZONES = ["bow_port", "bow_starboard", "midship_port", "midship_starboard", "stern_port",
-         "stern_starboard"]
-
-SERIES = {  # name: (units, long_name)
-    "x0": ("m", "midship position x, earth frame"),
-    "y0": ("m", "midship position y (to port), earth frame"),
-    "heading": ("deg", "heading, counter-clockwise from earth x, unwrapped"),
-    "heave": ("m", "heave of the centre of flotation, up"),
-    "roll": ("deg", "heel, starboard down (restrained: zero)"),
-    "pitch": ("deg", "trim, bow down"),
-    "surge_velocity": ("m/s", "surge velocity u, body x"),
-    "sway_velocity": ("m/s", "sway velocity v, body y (to port)"),
-    "yaw_rate": ("deg/s", "yaw rate, counter-clockwise"),
-    "speed": ("m/s", "resultant speed"),
-    "drift_angle": ("deg", "drift angle atan2(-v, u)"),
-    "rudder_angle": ("deg", "rudder angle, starboard positive"),
-    "ice_resistance": ("N", "ice resistance, minus the ice force along body x"),
-    "ice_force_y": ("N", "ice force along body y (to port)"),
-    "ice_force_z": ("N", "ice force along body z (up)"),
-    "ice_yaw_moment": ("N m", "ice yaw moment about midship, counter-clockwise"),
-    "rudder_force_x": ("N", "rudder force along body x"),
-    "rudder_force_y": ("N", "rudder force along body y (to port)"),
-    "rudder_force_z": ("N", "rudder force along body z"),
-    "thrust": ("N", "propeller disk thrust"),
-    "torque": ("N m", "propeller disk torque"),
-    "hull_contacts": ("1", "floe-hull contact points per DEM step"),
-    "floe_contacts": ("1", "floe-floe and floe-hull contacts per floe, summed"),
-    "floe_kinetic_energy": ("J", "kinetic energy of the floes"),
-    "contact_dissipation": ("J", "energy dissipated by the floes since the start (cumulative)"),
-    "max_overlap": ("m", "deepest contact overlap of any floe at the sample"),
-    "floes_awake": ("1", "floes stepped (not asleep or frozen) at the sample"),
-    "floes_frozen": ("1", "floes frozen in the far field (dem.freeze_behind_stern_m, "
-                     "dem.freeze_beyond_hull_m) at the sample"),
-}
-
+ZONES = ("bow_port", "bow_starboard", "midship_port", "midship_starboard", "stern_port",
+         "stern_starboard")
 
 def quat_matrix(q) -> np.ndarray:
     x, y, z, w = q
@@ -244,7 +212,7 @@ class Recorder:
                                   {"units": "m", "long_name": "waterline outline y, body frame"})
         coords = {"time": ("time", np.array(self.series["time"]),
                            {"units": "s", "long_name": "simulated time"}),
-                  "zone": ("zone", ZONES), "axis": ("axis", ["x", "y", "z"])}
+                  "zone": ("zone", list(ZONES)), "axis": ("axis", ["x", "y", "z"])}
         if snaps:
             coords["snapshot_time"] = ("snapshot_time", np.array(self.snapshot_time),
                                        {"units": "s", "long_name": "snapshot time"})

@@ -16,7 +16,7 @@ ROOT = Path(__file__).resolve().parents[1]
 # Lowest first, as in the README: the first prefix that matches a module names its layer.
 LAYERS = [
     ("base", ["solver.errors", "solver.io", "solver.provenance", "solver.manoeuvre_metrics",
-              "solver.constants"]),
+              "solver.constants", "solver.variables"]),
     ("physics", ["solver.ice", "solver.dem", "solver.ship", "solver.flow"]),
     ("configuration", ["solver.config", "solver.schedule"]),
     ("coupling", ["solver.simulate"]),

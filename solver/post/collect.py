@@ -69,30 +69,11 @@ from ..errors import CaseError
 from ..io import write_netcdf
 from ..provenance import provenance_attrs
 from ..ship.fsicr import model_scale_resistance_n
-from .intervals import ensemble_statistics, t_quantile  # noqa: F401 (their old home)
-from .metrics import FLAGS, METRICS
-from .sweep_differences import differences_dataset, differences_table, sweep_differences
-
-# summary variable -> (units, long_name) of the FSICR comparison values, each on `case`
-FSICR = {
-    "fsicr_channel_resistance_N": ("N", "FSICR brash-channel resistance R_CH of this hull, "
-                                        "Froude-scaled to the model (R_CH / lambda^3)"),
-    "fsicr_channel_resistance_full_scale_N": ("N", "FSICR brash-channel resistance R_CH of this hull, "
-                                                   "full scale"),
-    "fsicr_alpha_deg": ("deg", "FSICR input alpha: waterline angle at B/4"),
-    "fsicr_phi2_deg": ("deg", "FSICR input phi2: bow rake at B/4"),
-    "fsicr_brash_thickness_full_scale_m": ("m", "FSICR input H_M: brash thickness in mid channel, "
-                                                "full scale"),
-}
-
-
-def _lookup(case: dict, dotted: str):
-    node = case
-    for key in dotted.split("."):
-        if not isinstance(node, dict) or key not in node:
-            return None
-        node = node[key]
-    return node
+from ..variables import METRICS
+from ..variables import SUMMARY_FSICR as FSICR  # the FSICR comparison values, each on `case`
+from .intervals import ensemble_statistics
+from .metrics import FLAGS
+from .sweep_differences import differences_dataset, differences_table, lookup, sweep_differences
 
 
 def _group_key(case: dict) -> str:
@@ -255,7 +236,7 @@ def collect(metrics_paths: dict[str, str | Path], cases: dict[str, dict], swept:
         coords.update(study_coords)
         data.update(study_data)
     for dotted in swept:
-        col = _param_column([_lookup(first[lab], dotted) for lab in labels])
+        col = _param_column([lookup(first[lab], dotted) for lab in labels])
         name = dotted.replace(".", "__")
         unit = _unit_of(dotted)
         coords[name] = ("case", col, {"long_name": f"swept parameter {dotted}",

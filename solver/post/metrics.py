@@ -52,6 +52,8 @@ from ..errors import CaseError
 from ..io import read_netcdf, write_netcdf
 from ..manoeuvre_metrics import imo_zigzag_limit_deg, speed_loss_pct, turning_metrics, zigzag_metrics
 from ..provenance import provenance_attrs
+from ..simulate import ZONES
+from ..variables import METRICS  # name -> (units, long_name), the summary's columns in order
 from .coverage import coverage_window_s, ice_coverage_share
 
 MIN_BATCHES, MAX_BATCHES = 10, 20
@@ -59,88 +61,8 @@ MIN_BATCH_OVER_TAU = 10.0
 IMO_TACTICAL_OVER_LPP = 5.0   # MSC.137(76) 5.3.3.1: tactical diameter < 5 Lpp
 IMO_ADVANCE_OVER_LPP = 4.5    # MSC.137(76) 5.3.3.1: advance < 4.5 Lpp
 
-# name -> (units, long_name), in the order of docs/data-format.md (the summary's columns).
-METRICS: dict[str, tuple[str, str]] = {
-    "advance_m": ("m", "advance at 90 deg heading change (IMO MSC.137(76))"),
-    "transfer_m": ("m", "transfer at 90 deg heading change"),
-    "tactical_diameter_m": ("m", "tactical diameter (transfer at 180 deg heading change)"),
-    "steady_turning_diameter_m": ("m", "steady turning diameter, 2 U / |r| past 360 deg of turn"),
-    "steady_speed_m_s": ("m/s", "steady speed in the turn, past 360 deg of turn"),
-    "time_to_90deg_s": ("s", "time from rudder execute to 90 deg heading change"),
-    "time_to_180deg_s": ("s", "time from rudder execute to 180 deg heading change"),
-    "speed_loss_pct": ("%", "loss of steady turning speed against the matching open-water case"),
-    "advance_over_lpp": ("1", "advance over Lpp"),
-    "transfer_over_lpp": ("1", "transfer over Lpp"),
-    "tactical_diameter_over_lpp": ("1", "tactical diameter over Lpp"),
-    "steady_turning_diameter_over_lpp": ("1", "steady turning diameter over Lpp"),
-    "advance_full_scale_m": ("m", "advance at full scale (Froude scaling, x lambda)"),
-    "tactical_diameter_full_scale_m": ("m", "tactical diameter at full scale (x lambda)"),
-    "steady_speed_full_scale_m_s": ("m/s", "steady turning speed at full scale (x sqrt(lambda))"),
-    "ice_resistance_mean_full_scale_N": ("N", "mean ice resistance at full scale (x lambda^3)"),
-    "imo_tactical_diameter_ok": ("1", "IMO criterion tactical diameter < 5 Lpp met"),
-    "imo_advance_ok": ("1", "IMO criterion advance < 4.5 Lpp met"),
-    "ice_resistance_mean_N": ("N", "mean ice resistance over the averaging window"),
-    "ice_resistance_peak_N": ("N", "peak ice resistance over the averaging window"),
-    "ice_resistance_sem_N": ("N", "standard error of the mean ice resistance (batch means)"),
-    "ice_lateral_force_mean_N": ("N", "mean lateral ice force (body y, to port) over the window"),
-    "ice_yaw_moment_amplitude_N_m": ("N m", "ice yaw moment amplitude, half its peak-to-peak range over the "
-                                     "window"),
-    "heave_amplitude_m": ("m", "heave amplitude, half its peak-to-peak range over the window"),
-    "heave_mean_sinkage_m": ("m", "mean sinkage over the window: minus the mean heave (down positive)"),
-    "heave_oscillation_amplitude_m": ("m", "heave oscillation amplitude over the window: sqrt(2) x the "
-                                      "standard deviation of heave (a sinusoid's amplitude)"),
-    "rudder_force_x_mean_N": ("N", "mean rudder force along body x over the window"),
-    "rudder_force_y_mean_N": ("N", "mean rudder force along body y (to port) over the window"),
-    "thrust_mean_N": ("N", "mean propeller disk thrust over the window"),
-    "torque_mean_N_m": ("N m", "mean propeller disk torque over the window"),
-    "ice_yaw_moment_steady_mean_N_m": ("N m", "mean ice yaw moment over the steady turn (steady_from_deg to "
-                                       "the end), about midship, counter-clockwise seen from above positive"),
-    "ice_lateral_force_steady_mean_N": ("N", "mean lateral ice force over the steady turn (steady_from_deg "
-                                        "to the end), along body y, to port positive"),
-    "ice_force_x_bow_port_mean_N": ("N", "mean ice force on the bow port zone, "
-                                    "body x, forward, over the window"),
-    "ice_force_y_bow_port_mean_N": ("N", "mean ice force on the bow port zone, "
-                                    "body y, to port, over the window"),
-    "ice_force_x_bow_starboard_mean_N": ("N", "mean ice force on the bow starboard zone, "
-                                         "body x, forward, over the window"),
-    "ice_force_y_bow_starboard_mean_N": ("N", "mean ice force on the bow starboard zone, "
-                                         "body y, to port, over the window"),
-    "ice_force_x_midship_port_mean_N": ("N", "mean ice force on the midship port zone, "
-                                        "body x, forward, over the window"),
-    "ice_force_y_midship_port_mean_N": ("N", "mean ice force on the midship port zone, "
-                                        "body y, to port, over the window"),
-    "ice_force_x_midship_starboard_mean_N": ("N", "mean ice force on the midship starboard zone, "
-                                             "body x, forward, over the window"),
-    "ice_force_y_midship_starboard_mean_N": ("N", "mean ice force on the midship starboard zone, "
-                                             "body y, to port, over the window"),
-    "ice_force_x_stern_port_mean_N": ("N", "mean ice force on the stern port zone, "
-                                      "body x, forward, over the window"),
-    "ice_force_y_stern_port_mean_N": ("N", "mean ice force on the stern port zone, "
-                                      "body y, to port, over the window"),
-    "ice_force_x_stern_starboard_mean_N": ("N", "mean ice force on the stern starboard zone, "
-                                           "body x, forward, over the window"),
-    "ice_force_y_stern_starboard_mean_N": ("N", "mean ice force on the stern starboard zone, "
-                                           "body y, to port, over the window"),
-    "track_length_60s_m": ("m", "distance sailed along the track in the first 60 s after the rudder "
-                           "execute"),
-    "ice_coverage_share": ("1", "share of the window's samples with the whole waterline in ice, 2 beams "
-                           "inside the region's edges (tow in a channel: ice 2 beams ahead of the bow)"),
-    "zigzag_first_overshoot_deg": ("deg", "zig-zag first overshoot angle, beyond the check angle after "
-                                   "the second execute (IMO MSC.137(76))"),
-    "zigzag_second_overshoot_deg": ("deg", "zig-zag second overshoot angle, beyond the check angle after "
-                                    "the third execute"),
-    "zigzag_time_to_second_execute_s": ("s", "zig-zag time from the first execute to the second (the "
-                                        "first rudder reversal)"),
-    "imo_zigzag_10_first_overshoot_ok": ("1", "IMO criterion 10/10 zig-zag first overshoot met (MSC.137(76) "
-                                         "5.3.3.3.1)"),
-    "imo_zigzag_10_second_overshoot_ok": ("1", "IMO criterion 10/10 zig-zag second overshoot met "
-                                          "(MSC.137(76) 5.3.3.3.2)"),
-    "imo_zigzag_20_first_overshoot_ok": ("1", "IMO criterion 20/20 zig-zag first overshoot <= 25 deg met "
-                                         "(MSC.137(76) 5.3.3.3.3)"),
-}
 FLAGS = ("imo_tactical_diameter_ok", "imo_advance_ok", "imo_zigzag_10_first_overshoot_ok",
          "imo_zigzag_10_second_overshoot_ok", "imo_zigzag_20_first_overshoot_ok")
-ZONES = ("bow_port", "bow_starboard", "midship_port", "midship_starboard", "stern_port", "stern_starboard")
 TRACK_TIME_S = 60.0
 
 
