@@ -109,7 +109,7 @@ class ContactHistory:
 
     nb_id: wp.array2d(dtype=wp.int32)      # the neighbour in each of MAX_NEIGHBOURS slots, -1: none
     nb_xi: wp.array2d(dtype=wp.vec3d)      # that pair's tangential spring, m
-    nb_up: wp.array2d(dtype=wp.int32)      # its direction: 0 in the plane, 1 vertical (rafting)
+    nb_up: wp.array2d(dtype=wp.int32)      # its direction: floe_contact's UP_PLANE, UP_B_ABOVE, UP_A_ABOVE
     nb_d0: wp.array2d(dtype=wp.float64)    # its start-depth offset (see floe_contact), m
     bs_body: wp.array2d(dtype=wp.int32)    # the body each of SAMPLES outline points touches, -1: none
     bs_xi: wp.array2d(dtype=wp.vec3d)      # that contact's tangential spring, m

@@ -12,6 +12,12 @@ from .contact_law import ContactLaw, friction_spring, normal_spring
 from .floe_arrays import ContactHistory, Floe, Floes, Load
 from .geometry import PlanarContact, planar_contact, yaw_of
 
+# A pair's contact direction, kept in its history (ContactHistory.nb_up) while it lasts.
+UP_NONE = wp.constant(-1)      # not touching last step
+UP_PLANE = wp.constant(0)      # in the water plane
+UP_B_ABOVE = wp.constant(1)    # vertical (rafting), floe b on top
+UP_A_ABOVE = wp.constant(2)    # vertical, floe a on top
+
 
 @wp.struct
 class Faces:
@@ -48,6 +54,7 @@ class Vertical:
     depth: wp.float64
     normal: wp.vec3d
     z: wp.float64
+    order: int                     # UP_B_ABOVE or UP_A_ABOVE
 
 
 @wp.func
@@ -55,22 +62,29 @@ def vertical_contact(xa: wp.vec3d, qa: wp.quatd, ha: wp.float64, xb: wp.vec3d, q
                      hb: wp.float64, p: wp.vec2d, up_prev: int) -> Vertical:
     """Floes a and b (centres, orientations, thicknesses) one above the other at p; looked for
     only where the contact was not in the plane last step (up_prev, see `add_floe_contacts`):
-    an in-plane contact never turns vertical."""
+    an in-plane contact never turns vertical. Which floe is on top is the contact's own: a
+    new contact takes it from the centres' heights, one that lasts keeps it (up_prev
+    UP_B_ABOVE or UP_A_ABOVE), so the depth stays continuous when the lower floe, pushed up,
+    reaches the upper one's height. Taken anew each step, the roles swapped there and the
+    depth jumped by about a thickness in one step (E 133.6 MPa, realization 0, t = 21.1 s:
+    2.3 cm, 2.7e4 N on a 0.76 kg floe)."""
     r = Vertical()
     r.depth = -F1
     r.normal = wp.vec3d(F0, F0, F1)
     r.z = F0
-    if up_prev != 0:
+    r.order = UP_B_ABOVE
+    if up_prev != UP_PLANE:
         fa = face_heights(xa, qa, ha, p)
         fb = face_heights(xb, qb, hb, p)
         if fa.level == 1 and fb.level == 1:
-            if xb[2] >= xa[2]:     # b above a: pushed up
-                r.depth = fa.top - fb.bottom
-                r.z = HALF * (fa.top + fb.bottom)
-            else:
+            if up_prev == UP_A_ABOVE or (up_prev == UP_NONE and xb[2] < xa[2]):
+                r.order = UP_A_ABOVE
                 r.normal = wp.vec3d(F0, F0, -F1)
                 r.depth = fb.top - fa.bottom
                 r.z = HALF * (fb.top + fa.bottom)
+            else:                  # b above a: pushed up
+                r.depth = fa.top - fb.bottom
+                r.z = HALF * (fa.top + fb.bottom)
     return r
 
 
@@ -97,7 +111,7 @@ def pair_load(law: ContactLaw, floes: Floes, a: int, b: int, x_i: wp.vec3d, pc: 
     capped by mu times the elastic load."""
     count = pc.count
     nrm = wp.vec3d(pc.normal[0], pc.normal[1], F0)
-    if up == 1:
+    if up != UP_PLANE:
         count = 1
         nrm = vertical.normal
         zc = vertical.z
@@ -122,7 +136,7 @@ def pair_load(law: ContactLaw, floes: Floes, a: int, b: int, x_i: wp.vec3d, pc: 
         if m == 1:
             p2 = pc.point2
             dm = pc.depth2
-        if up == 1:
+        if up != UP_PLANE:
             p2 = p_up
             dm = vertical.depth
         r.max_depth = wp.max(r.max_depth, dm)   # the geometric depth, for `check`
@@ -196,7 +210,7 @@ def add_floe_contacts(load: Load, i: int, floe: Floe, floes: Floes, grid: wp.uin
         # the full in-plane depth; a contact then keeps its direction while it lasts, so a
         # jam whose soft springs overlap deeper than the ice is thick stays in the plane.
         xi_prev = wp.vec3d(F0, F0, F0)
-        up_prev = int(-1)          # -1: not touching last step; 0: in the plane; 1: vertical
+        up_prev = int(UP_NONE)     # not touching last step, in the plane, or vertical (which on top)
         d0 = F0
         for s in range(MAX_NEIGHBOURS):
             if old.nb_id[i, s] == j:
@@ -215,12 +229,12 @@ def add_floe_contacts(load: Load, i: int, floe: Floe, floes: Floes, grid: wp.uin
         vert = vertical_contact(xa, floes.q[a], floes.thickness[a], xb, floes.q[b], floes.thickness[b],
                                 p_up, up_prev)
         up = up_prev
-        if up_prev == -1:
-            up = 0
+        if up_prev == UP_NONE:
+            up = UP_PLANE
             if vert.depth > F0 and (depth_plane <= F0 or vert.depth < depth_plane):
-                up = 1
+                up = vert.order
         depth = depth_plane
-        if up == 1:
+        if up != UP_PLANE:
             depth = vert.depth
         if depth <= F0:
             continue
@@ -229,7 +243,7 @@ def add_floe_contacts(load: Load, i: int, floe: Floe, floes: Floes, grid: wp.uin
         # spring at full depth. Its start depth beyond that is taken as an offset d0 that
         # shrinks with the depth and at OVERLAP_RECOVERY_M_S, so the pair is eased apart
         # instead of thrown (a numerical shortcut, rare: see docs/model.md).
-        if up_prev == -1:
+        if up_prev == UP_NONE:
             closing = dt * wp.float64(2.0) * (wp.length(floes.v[b] - floes.v[a])
                                               + wp.length(floes.w[a]) * floes.radius[a]
                                               + wp.length(floes.w[b]) * floes.radius[b])

@@ -182,3 +182,26 @@ def test_two_stacked_floes_float_at_the_hydrostatic_drafts(device):
     assert draft == pytest.approx((2 * RHO_I / RHO_W - 1) * H, rel=0.01)
     squeeze = (RHO_W - RHO_I) * G * 0.08 * H / 1e4   # a square of circumradius 0.2: 0.08 m2
     assert (lower - upper).mean() == pytest.approx(-H + squeeze, abs=0.05 * squeeze)
+
+
+@pytest.mark.parametrize("device", DEVICES)
+def test_floe_pushed_up_to_its_neighbours_height_is_held_not_thrown(device):
+    # Two E-like circles (0.2314 m, E 130 MPa) whose footprints overlap by 0.11 m, the
+    # second 2.5 mm below the first and rising at 0.3 m/s: a vertical contact with the
+    # first floe on top. It must stay so while it lasts: the lower floe is held, its depth
+    # growing smoothly as its centre passes the upper one's height. When the roles were
+    # taken anew each step from the centres' heights, the depth jumped by about a thickness
+    # at the crossing and threw the pair at 8.7 m/s (the E 133.6 MPa study case stopped at
+    # 21.1 s). Bound: the fastest point of either floe below 1 m/s (0.40 m/s measured).
+    dem = FloeDEM([[0.0, 0.0], [0.12, 0.0]], [0.0, 0.0], [0, 0], [0.1157, 0.1157], H, RHO_I,
+                  contact=ContactSettings(stiffness_from="modulus", youngs_modulus_pa=1.3e8),
+                  water=STILL, device=device, z=[Z_EQ, Z_EQ - 0.05 * H])
+    v = np.zeros((2, 3))
+    v[1, 2] = 0.3
+    dem.state.v.assign(v)
+    fastest = 0.0
+    for _ in range(100):
+        dem.stepper.step(max(1, int(round(0.0005 / dem.stepper.dt))))
+        point = np.abs(dem.state.v.numpy()).max() + 0.1157 * np.abs(dem.state.w.numpy()).max()
+        fastest = max(fastest, point)
+    assert fastest < 1.0
