@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import CaseError
-from ..ice.injector import check_ice
+from ..ice.injector import check_seeded_lattice
 from .schema import case_schema, load_yaml, partial_case_schema, study_schema, validate
 
 # Unit suffixes of parameter names, longest first, used to spell sweep case ids.
@@ -105,7 +105,7 @@ def check_case(case: dict, where: str = "") -> dict:
     try:
         check_steps(case)
         if case.get("ice") is not None:
-            check_ice(case["ice"])
+            check_seeded_lattice(case["ice"], case.get("realization", 0))   # check_ice and more
         if case["dem"].get("freeze_behind_stern_m") is not None and case["manoeuvre"]["mode"] != "tow":
             raise CaseError("dem.freeze_behind_stern_m", "allowed only with manoeuvre.mode: tow "
                             "(a straight course); null otherwise")

@@ -111,10 +111,15 @@ def _densest_scale(lattice, clearance_m: float) -> float:
     return 1.0 + 4.0 * clearance_m / lattice.neighbour_m
 
 
+def _lattice_offset(rng, lattice) -> tuple[float, float]:
+    """The lattice's offset: the field's first random draw."""
+    return tuple(rng.uniform(0.0, 1.0, 2) * lattice.neighbour_m)
+
+
 def _find_lattice(floes: FloeSet, n_target: int, theta0: float, rng, ice: dict):
     """Largest lattice scale with at least n_target sites; raises CaseError when none."""
     lattice = shape_lattice(floes.shape)
-    offset = tuple(rng.uniform(0.0, 1.0, 2) * lattice.neighbour_m)
+    offset = _lattice_offset(rng, lattice)
     free_area = floes.region.area_m2 - _patch_area(floes.region, floes.patch)
     scale_min = _densest_scale(lattice, floes.clearance_m)
     scale = max(scale_min, math.sqrt(lattice.cover(floes.shape.area_m2) * free_area /
@@ -210,6 +215,28 @@ def check_ice(ice: dict) -> tuple[FloeShape, Rect, Rect | None, str]:
                             "in the region, less the ice-free patch); allowed range 0.01 to "
                             f"{math.floor(reach * 1e4) / 1e4:g}")
     return shape, region, patch, method
+
+
+def check_seeded_lattice(ice: dict, realization: int) -> None:
+    """A lattice field's own lattice (the offset its seed draws) holds the target's floes at
+    the densest scale: one site count, no packing. check_ice bounds every offset at once;
+    the seeded one may hold fewer (e.g. 0.9003 of a 2 m x 1.5 m channel where the bound
+    allows 0.9769), which only the inject job would find otherwise."""
+    shape, region, patch, method = check_ice(ice)
+    if method != "lattice":
+        return
+    n_target = round(ice["concentration"] * region.area_m2 / shape.area_m2)
+    floes = FloeSet(shape, region, patch, CLEARANCE_FRACTION * shape.circumradius_m, capacity=1)
+    lattice = shape_lattice(shape)
+    offset = _lattice_offset(np.random.default_rng(field_seed(ice, realization)), lattice)
+    scale = _densest_scale(lattice, floes.clearance_m)
+    sites = len(lattice_sites(floes, lattice, scale, math.radians(ice["orientation_deg"]), offset)[0])
+    if sites < n_target:
+        reach = sites * shape.area_m2 / region.area_m2
+        raise CaseError("ice.concentration", f"{ice['concentration']:g} is above what lattice "
+                        f"packing of {shape.kind}s reaches in this region with realization "
+                        f"{realization}'s lattice; allowed range 0.01 to "
+                        f"{math.floor(reach * 1e4) / 1e4:g}")
 
 
 def inject(ice: dict, realization: int = 0) -> IceField:

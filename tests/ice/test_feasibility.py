@@ -72,3 +72,33 @@ def test_the_paper_v1_lattice_passes_and_099_is_refused(studies):
     assert str(err.value).endswith("allowed range 0.01 to 0.9769")   # 638 floes
     ice["concentration"] = 0.977          # round(0.977 A / a) = 638 floes: still allowed
     check_ice(ice)
+
+
+@pytest.mark.parametrize("concentration", [0.90, 0.95, 0.97, 0.977])
+def test_a_seeded_lattice_is_refused_at_config_time_exactly_when_inject_fails(studies, concentration):
+    """Within check_ice's bound a realization's own lattice offset may hold fewer floes: the
+    quick V1 channel, 2 m x 1.5 m, reaches 0.9003 or 0.9432 depending on the seed. The
+    config-time check (one site count at the seeded offset) and the injector agree on each
+    of three realizations, through a study as `cases` reads it."""
+    from solver.config.study import check_case
+    from solver.ice.injector import inject
+
+    base = copy.deepcopy(studies["quick"].cases["V1"])
+    base["ice"]["concentration"] = concentration
+    for realization in range(3):
+        case = copy.deepcopy(base)
+        case["realization"] = realization
+        try:
+            check_case(case)
+            refused = None
+        except CaseError as err:
+            refused = err
+        try:
+            inject(case["ice"], realization)
+            injected = True
+        except CaseError:
+            injected = False
+        assert (refused is None) == injected, (concentration, realization, refused)
+        if refused is not None:
+            assert refused.path == "ice.concentration" and "\n" not in str(refused)
+            assert f"realization {realization}" in str(refused)
