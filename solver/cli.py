@@ -69,26 +69,9 @@ def _inject(args) -> None:
           f"{ds.attrs['achieved_concentration']:.4f} (target {ds.attrs['target_concentration']:.4f})")
 
 
-def _read_ice(args, case: dict):
-    """The case's ice field from --ice, checked to be the one the injector makes of this case
-    (unless --allow-other-ice); None in open water."""
-    from .ice.field_file import ice_mismatch, read_ice_file
-
-    if case.get("ice") is None:
-        return None
-    if not args.ice:
-        raise CaseError("--ice", "this case has ice: give its ice.nc (python -m solver inject)")
-    ice = read_ice_file(args.ice, "--ice")
-    mismatch = ice_mismatch(ice, case)
-    if mismatch and not args.allow_other_ice:
-        raise CaseError("--ice", f"{args.ice} was not made for case {case['id']}: {mismatch}; give the "
-                                 "case's own ice.nc (python -m solver inject), or --allow-other-ice "
-                                 "to run this field anyway")
-    return ice
-
-
 def _simulate(args) -> None:
     from .dem import DivergenceError, case_device, check_device
+    from .ice.field_file import read_case_ice
     from .simulate import simulate_case
 
     check_output_path(args.output, "-o", (*_case_inputs(args), args.ice))
@@ -97,7 +80,8 @@ def _simulate(args) -> None:
         check_device(args.device, "--device")
     elif case.get("ice") is not None:
         case_device(case)
-    ice = _read_ice(args, case)
+    ice = read_case_ice(args.ice, case, "--ice", override_flag="--allow-other-ice",
+                        allow_other=args.allow_other_ice)
     try:
         ds = simulate_case(case, ice, args.output, device=args.device)
     except DivergenceError as err:

@@ -59,6 +59,29 @@ def ice_mismatch(ds: xr.Dataset, case: dict) -> str | None:
     return None
 
 
+def read_case_ice(path: str | Path | None, case: dict, option: str, *, required: bool = True,
+                  override_flag: str | None = None, allow_other: bool = False,
+                  purpose: str = "") -> xr.Dataset | None:
+    """The case's ice field from `path` (given as `option`), checked to be one the injector
+    makes of this case: None for an open-water case (no file is read) or where none is given
+    and not `required`; a CaseError naming `option` if the case has ice and no file is given,
+    if the file is not an ice field, or if it was made from another ice section or
+    realization, unless `allow_other` (the caller's `override_flag` asked for it by name).
+    `purpose`: what the file is for, told when it is missing."""
+    if case.get("ice") is None or (path is None and not required):
+        return None
+    if not path:
+        raise CaseError(option, f"case {case.get('id', '?')} has ice: give its ice.nc "
+                                f"(python -m solver inject){purpose}")
+    ice = read_ice_file(path, option)
+    mismatch = ice_mismatch(ice, case)
+    if mismatch and not allow_other:
+        override = f", or {override_flag} to run this field anyway" if override_flag else ""
+        raise CaseError(option, f"{path} was not made for case {case.get('id', '?')}: {mismatch}; give "
+                                f"the case's own ice.nc (python -m solver inject){override}")
+    return ice
+
+
 def _flat(section: dict, prefix: str = "") -> dict:
     """Nested keys as dotted paths: {"region": {"kind": "field"}} -> {"region.kind": "field"}."""
     out = {}

@@ -49,6 +49,7 @@ import numpy as np
 import xarray as xr
 
 from ..errors import CaseError
+from ..ice.field_file import read_case_ice
 from ..io import read_netcdf, write_netcdf
 from ..manoeuvre_metrics import imo_zigzag_limit_deg, speed_loss_pct, turning_metrics, zigzag_metrics
 from ..provenance import provenance_attrs
@@ -357,27 +358,6 @@ def read_run(path: str | Path, option: str) -> xr.Dataset:
     return run
 
 
-def read_case_ice(path: str | Path | None, run: xr.Dataset, option: str,
-                  required: bool = True) -> xr.Dataset | None:
-    """The case's ice.nc for the coverage share: None for an open-water case (any file given
-    is not read) or where none is given and not `required`; a CaseError naming `option` if
-    the case has ice and the file is missing (and `required`), unreadable, not an ice field,
-    or made from another ice section or realization."""
-    from ..ice.field_file import ice_mismatch, read_ice_file
-
-    case = _case_config(run)
-    if case.get("ice") is None or (path is None and not required):
-        return None
-    if path is None:
-        raise CaseError(option, f"case {case.get('id', '?')} has ice: give its ice.nc (python -m solver "
-                                "inject), for ice_coverage_share")
-    ice = read_ice_file(path, option)
-    differs = ice_mismatch(ice, case)
-    if differs:
-        raise CaseError(option, f"{path} was not made for case {case.get('id', '?')}: {differs}")
-    return ice
-
-
 def write_metrics(run_path: str | Path, openwater_path: str | Path | None,
                   out_path: str | Path, names: tuple[str, str, str] = ("run", "openwater", "ice"),
                   ice_path: str | Path | None = None, ice_required: bool = False) -> Path:
@@ -388,7 +368,8 @@ def write_metrics(run_path: str | Path, openwater_path: str | Path | None,
     t0 = time.perf_counter()
     run = read_run(run_path, names[0])
     openwater = None if openwater_path is None else read_run(openwater_path, names[1])
-    ice = read_case_ice(ice_path, run, names[2], required=ice_required)
+    ice = read_case_ice(ice_path, _case_config(run), names[2], required=ice_required,
+                        purpose=", for ice_coverage_share")
     ds = case_metrics(run, openwater, ice=ice)
     ds.attrs["provenance_wall_time_s"] = round(time.perf_counter() - t0, 3)
     return write_netcdf(ds, out_path)

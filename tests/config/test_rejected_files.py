@@ -15,30 +15,12 @@ import yaml
 from solver.cli import main
 
 from helpers.cases import FIELD
-from helpers.commands import ROOT
+from helpers.commands import ROOT, reject
 from helpers.meshes import box_mesh, write_stl_ascii
 
 SMALL_ICE = {"shape": "square", "side_m": 0.4, "thickness_m": 0.05, "concentration": 0.1,
              "region": FIELD}
 SHORT = {"manoeuvre": {"duration_s": 0.1}}
-
-
-def _snapshot(folder: Path) -> dict[Path, bytes]:
-    return {p: p.read_bytes() for p in folder.rglob("*") if p.is_file()}
-
-
-def reject(capsys, folder: Path, argv: list[str], *expected: str) -> str:
-    """Run `python -m solver argv` in-process: exit 2, one line holding every `expected`, and
-    the folder's files as they were (nothing written, no input changed)."""
-    before = _snapshot(folder)
-    capsys.readouterr()
-    assert main(argv) == 2
-    lines = capsys.readouterr().err.strip().splitlines()
-    assert len(lines) == 1, lines
-    for text in expected:
-        assert text in lines[0], lines[0]
-    assert _snapshot(folder) == before
-    return lines[0]
 
 
 def write_case(path: Path, ice=SMALL_ICE, **extra) -> Path:
@@ -143,7 +125,7 @@ def test_simulate_open_water_ice_for_a_case_with_ice(capsys, work):
 def test_simulate_ice_needed_but_not_given(capsys, work):
     folder, f = work
     reject(capsys, folder, ["simulate", str(f["case"]), "-o", str(folder / "out.nc")],
-           "--ice", "this case has ice")
+           "--ice", "case small has ice")
 
 
 @pytest.mark.parametrize("length_m,refused", [(7.571, True), (7.571 * 0.985, False)])

@@ -1,6 +1,7 @@
 """Helpers shared by the tests (tests/ is on pytest's pythonpath: `from helpers.meshes import box_mesh`).
 
-- commands: the repository root and its command lines (`python -m solver`, `snakemake`);
+- commands: the repository root, its command lines (`python -m solver`, `snakemake`) and
+  `reject` (a refusal in-process: exit 2, one line, nothing written);
 - cases: validated cases through the real config path;
 - outlines: independent geometry checks of ice.nc outlines with shapely;
 - meshes: closed prism and box meshes and STL, OBJ and PLY writers;

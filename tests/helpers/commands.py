@@ -19,3 +19,23 @@ def run_snakemake(workdir: Path, configfile: Path, *args: str) -> subprocess.Com
     cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory",
            str(workdir), "--configfile", str(configfile), "--cores", "2", *args]
     return subprocess.run(cmd, capture_output=True, text=True, timeout=1800)
+
+
+def _snapshot(folder: Path) -> dict[Path, bytes]:
+    return {p: p.read_bytes() for p in folder.rglob("*") if p.is_file()}
+
+
+def reject(capsys, folder: Path, argv: list[str], *expected: str) -> str:
+    """Run `python -m solver argv` in-process: exit 2, one line holding every `expected`, and
+    the folder's files as they were (nothing written, no input changed)."""
+    from solver.cli import main
+
+    before = _snapshot(folder)
+    capsys.readouterr()
+    assert main(argv) == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1, lines
+    for text in expected:
+        assert text in lines[0], lines[0]
+    assert _snapshot(folder) == before
+    return lines[0]

@@ -13,6 +13,7 @@ from solver.io import write_netcdf
 
 from helpers import synthetic_runs as syn
 from helpers import tracks
+from helpers.commands import reject
 
 X_RANGE, Y_RANGE = (-12.0, 45.0), (-42.0, 6.0)
 
@@ -58,11 +59,4 @@ def test_bad_ice_is_refused_in_one_line(capsys, files, what, expected):
     argv = ["metrics", str(f["run"]), "-o", str(f["ice"] if what == "output" else out)]
     if ice is not None:
         argv += ["--ice", str(ice)]
-    before = sorted(p.name for p in folder.iterdir())
-    capsys.readouterr()
-    assert main(argv) == 2
-    lines = capsys.readouterr().err.strip().splitlines()
-    assert len(lines) == 1, lines
-    for text in expected:
-        assert text in lines[0], lines[0]
-    assert sorted(p.name for p in folder.iterdir()) == before
+    reject(capsys, folder, argv, *expected)
