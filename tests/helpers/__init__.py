@@ -7,4 +7,6 @@
 - meshes: closed prism and box meshes and STL, OBJ and PLY writers;
 - synthetic_runs: run.nc and ice.nc datasets with analytic answers;
 - slurm_cluster: a throw-away single-node SLURM cluster.
+- shipmmg_inputs: the project's MMG ship fed to shipmmg, its force terms, motion equations
+  and turns.
 """
