@@ -39,7 +39,9 @@ def ensure_env() -> None:
 
 
 def main() -> int:
-    verbs = {"study": ["snakemake"], "test": ["pytest"], "lint": ["ruff", "check"]}
+    # the tests on both cores; the users of a session fixture (a study run) share a worker
+    verbs = {"study": ["snakemake"], "test": ["pytest", "-n", "2", "--dist", "loadgroup"],
+             "lint": ["ruff", "check"]}
     if len(sys.argv) < 2 or sys.argv[1] not in verbs:
         print(__doc__.strip(), file=sys.stderr)
         return 2

@@ -41,7 +41,18 @@ def quick_study(tmp_path_factory) -> Path:
 SLOW_FIXTURES = ("paper_fields", "quick_study")
 
 
+# Under pytest-xdist (`run.py test` runs `-n 2 --dist loadgroup`) each worker would make its
+# own session fixtures: the users of each share one worker, so it is made once (a SLURM
+# cluster and an apt-get of chromium must not run twice at once either). The first group a
+# test's fixtures name is its group; every other test keeps its module together, so module
+# fixtures are made once too.
+SHARED_FIXTURE_GROUPS = {"quick_study": "study", "slurm_cluster": "study", "chromium": "study",
+                         "paper_fields": "paper-fields"}
+
+
 def pytest_collection_modifyitems(config, items):
     for item in items:
         if any(name in item.fixturenames for name in SLOW_FIXTURES):
             item.add_marker(pytest.mark.slow)
+        groups = [g for name, g in SHARED_FIXTURE_GROUPS.items() if name in item.fixturenames]
+        item.add_marker(pytest.mark.xdist_group(groups[0] if groups else item.module.__name__))
