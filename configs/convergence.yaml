@@ -30,6 +30,7 @@ base:
     poisson_ratio: 0.3
     friction_ice_hull: 0.1
   ship: {}
+  water: {floe_heave_added_mass: true, form_drag_width: projected}
   dem: {time_step_safety: 0.2, freeze_beyond_hull_m: 4.0}
   manoeuvre:
     mode: turn

@@ -9,6 +9,7 @@ its Snakemake `priority`; only the order matters.
 from __future__ import annotations
 
 from .dem import calibration
+from .dem.model import heave_added_mass
 from .ice.injector import check_ice
 
 # Floes within this of the hull (m) are counted as the ones on the contact step.
@@ -37,7 +38,10 @@ def work_estimate(case: dict) -> float:
         contact["model"], contact["stiffness_from"], contact["normal_stiffness_N_m"],
         contact["youngs_modulus_MPa"] * 1e6, contact["poisson_ratio"], h)
     k = calibration.max_stiffness(contact["model"], k_floe, k_body, shape.circumradius_m, h)
-    heave = float(calibration.heave_omega(case["water"]["density_kg_m3"], ice["density_kg_m3"], h))
+    water = case["water"]
+    a33 = heave_added_mass(water["density_kg_m3"], shape.area_m2) if water["floe_heave_added_mass"] else 0.0
+    heave = float(calibration.heave_omega(water["density_kg_m3"], ice["density_kg_m3"], h,
+                                          a33 / shape.area_m2))
     dt = case["dem"]["time_step_s"] or calibration.time_step(
         mass, k, heave, case["dem"]["time_step_safety"])
     return n_floes * duration_s / min(dt, 0.5 * ship_step_s)

@@ -569,7 +569,8 @@ $defs:
         maximum: 10
         default: 1.0
         description: >
-          Form drag coefficient on a floe's submerged side area (2 R x submerged depth);
+          Form drag coefficient on a floe's submerged side area (the width of form_drag_width
+          x submerged depth);
           order of a bluff plate normal to the flow (Hoerner 1965, Fluid-Dynamic Drag, ch. 3).
       skin_drag:
         type: number
@@ -583,6 +584,21 @@ $defs:
         maximum: 10
         default: 1.0
         description: Drag coefficient of the bottom face moving up or down (a flat plate normal to the flow, Hoerner 1965).
+      floe_heave_added_mass:
+        type: boolean
+        default: true
+        description: >
+          true: a floe heaves with its added mass a33 = (4/3) rho_w a_eq^3 (a_eq = sqrt(A / pi),
+          the floating disc's high-frequency limit; no radiation damping); false: with its own
+          mass alone (the old rule). See docs/model.md#floe-added-mass-and-drag.
+      form_drag_width:
+        type: string
+        enum: [projected, circumradius]
+        default: projected
+        description: >
+          The width the form drag acts on: projected, the outline's width across the relative
+          flow (a square's side head-on, side x sqrt 2 corner first); circumradius, 2 R for
+          every heading (the old rule, up to 41 % too wide on a square).
 
   dem:
     type: object

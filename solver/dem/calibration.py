@@ -119,16 +119,18 @@ def max_stiffness(model: str, k_floe: float, k_body: float, r_max_m: float,
     return k
 
 
-def heave_omega(water_density_kg_m3, ice_density_kg_m3, thickness_m):
-    """A floating floe's heave frequency sqrt(rho_w g / (rho_i h)) (rad/s): buoyancy
-    rho_w g A per metre of heave over the mass rho_i A h (added mass left out)."""
-    return np.sqrt(water_density_kg_m3 * GRAVITY_M_S2 / (ice_density_kg_m3 * thickness_m))
+def heave_omega(water_density_kg_m3, ice_density_kg_m3, thickness_m, added_mass_kg_m2=0.0):
+    """A floating floe's heave frequency sqrt(rho_w g A / (m + a33)) (rad/s): buoyancy
+    rho_w g A per metre of heave over the mass rho_i A h and the heave added mass a33, given
+    per footprint area as added_mass_kg_m2 (0: added mass left out)."""
+    return np.sqrt(water_density_kg_m3 * GRAVITY_M_S2
+                   / (ice_density_kg_m3 * thickness_m + added_mass_kg_m2))
 
 
 def time_step(min_mass_kg: float, stiffness_n_m: float, heave_omega: float,
               safety: float) -> float:
     """dt = safety / omega_max, omega_max the highest of the contact frequency
-    sqrt(K / m_min) and the floes' heave frequency sqrt(rho_w g / (rho_i h)).
+    sqrt(K / m_min) and the floes' heave frequency sqrt(rho_w g A / (m + a33)).
 
     A symplectic Euler step is stable below 2 / omega; `safety` = 0.1 puts about 30
     steps in one contact (contact time pi sqrt(m*/K) with m* = m/2)."""

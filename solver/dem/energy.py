@@ -13,7 +13,8 @@ wp.set_module_options(KERNEL_OPTIONS)
 @wp.kernel
 def floe_energy(floes: Floes, water: Water, kinetic: wp.array(dtype=wp.float64),
                 potential: wp.array(dtype=wp.float64)):
-    """Kinetic energy and the potential of gravity and buoyancy: m g z plus, per column,
+    """Kinetic energy, the water's 1/2 a33 v_z^2 of the heave added mass with it, and the
+    potential of gravity and buoyancy: m g z plus, per column,
     rho_w g A_k G(z_bottom). Exact for level floes; for tilted ones the buoyancy acts at
     the centre of each column's submerged part, whose extra moment this potential omits
     (second order in the tilt)."""
@@ -25,7 +26,7 @@ def floe_energy(floes: Floes, water: Water, kinetic: wp.array(dtype=wp.float64),
     wb = wp.quat_rotate_inv(q, floes.w[i])
     I = floes.inertia[i]
     mass = floes.mass[i]
-    kinetic[i] = HALF * mass * wp.dot(v, v) + HALF * (
+    kinetic[i] = HALF * mass * wp.dot(v, v) + HALF * floes.heave_added_mass[i] * v[2] * v[2] + HALF * (
         I[0] * wb[0] * wb[0] + I[1] * wb[1] * wb[1] + I[2] * wb[2] * wb[2])
     pe = mass * water.g * x[2]
     rule = area_rule(int(floes.n_sides[i]), floes.radius[i])   # the water load's (see `water`)

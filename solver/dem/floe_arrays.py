@@ -21,6 +21,7 @@ class Floes:
     v: wp.array(dtype=wp.vec3d)            # velocity, m/s
     w: wp.array(dtype=wp.vec3d)            # angular velocity, rad/s, world frame
     mass: wp.array(dtype=wp.float64)       # kg
+    heave_added_mass: wp.array(dtype=wp.float64)   # a33, kg (model.heave_added_mass; 0: off)
     inertia: wp.array(dtype=wp.vec3d)      # principal moments, body frame, kg m^2
     n_sides: wp.array(dtype=wp.int32)      # 0: circle
     radius: wp.array(dtype=wp.float64)     # circumradius, m
@@ -30,7 +31,7 @@ class Floes:
 
 @wp.struct
 class Floe:
-    """One floe's entries of `Floes` (but the inertia), in the same units."""
+    """One floe's entries of `Floes` (but the inertia and added mass), in the same units."""
 
     x: wp.vec3d
     q: wp.quatd

@@ -16,14 +16,16 @@ def integrate(
     selection: Selection, coarse_ratio: wp.float64, loads: Loads, dt_fine: wp.float64,
     dissipation_step: wp.array(dtype=wp.float64),
 ):
-    """Symplectic Euler: v += F/m dt, x += v dt; Euler's equations in the body frame,
+    """Symplectic Euler: v += F/m dt (the vertical with m + a33, the heave added mass),
+    x += v dt; Euler's equations in the body frame,
     I w_b' = tau_b - w_b x I w_b; q += dt/2 (w, 0) q, renormalised.
 
     Also the step's dissipated power, with the step's mean velocities: the dissipative
     forces' work -(F_l . (v_n + v_n+1)/2 + tau_l . (w_n + w_n+1)/2), plus F_l . v_body for
-    contacts with moving bodies. Over a symplectic Euler step the kinetic energy changes by
-    F . v_mean dt exactly, so these books close to second order in dt (with v_n alone they
-    drift at first order); `dissipation_step` is that power times the floe's step (J).
+    contacts with moving bodies. Over a symplectic Euler step the kinetic energy (the
+    added mass's 1/2 a33 v_z^2 with it) changes by F . v_mean dt exactly, so these books
+    close to second order in dt (with v_n alone they drift at first order);
+    `dissipation_step` is that power times the floe's step (J).
 
     Two rates (see `classify`): floes near a contact take the step dt_fine; free floes take
     coarse_ratio of them at once, on the first fine step of each coarse step, and are
@@ -41,7 +43,9 @@ def integrate(
     v_old = floes.v[i]
     w_old = floes.w[i]
     if fixed[i] == 0 and selection.awake[i] == 1:
-        vi = v_old + loads.force[i] * (dt / floes.mass[i])
+        f = loads.force[i]
+        m = floes.mass[i]
+        vi = v_old + wp.vec3d(f[0] * (dt / m), f[1] * (dt / m), f[2] * (dt / (m + floes.heave_added_mass[i])))
         xi = floes.x[i] + vi * dt
         qi = floes.q[i]
         wb = wp.quat_rotate_inv(qi, w_old)

@@ -19,6 +19,8 @@ from .water import Water
 # net force is below this fraction of its weight.
 REST_SPEED_M_S = 1e-6
 REST_FORCE_FRACTION = 1e-9
+# The widths form drag acts on (see water.water_column).
+FORM_DRAG_WIDTHS = ("projected", "circumradius")
 
 
 @dataclass
@@ -53,6 +55,22 @@ class WaterSettings:
     form_drag: float = 1.0
     skin_drag: float = 0.0055
     heave_drag: float = 1.0
+    floe_heave_added_mass: bool = True    # a33 = (4/3) rho_w a_eq^3 (see `heave_added_mass`)
+    form_drag_width: str = "projected"    # projected | circumradius (the old 2 R)
+
+
+def heave_added_mass(water_density_kg_m3, area_m2):
+    """Heave added mass a33 = (4/3) rho_w a_eq^3 (kg) of floes of footprint area A, a_eq =
+    sqrt(A / pi) the equivalent disc's radius.
+
+    The high-frequency limit of a thin disc floating on the free surface: with phi = 0 on
+    the surface the flow below is half that of a disc in unbounded fluid, whose added mass
+    normal to its plane is (8/3) rho a^3 (Lamb 1932, Hydrodynamics, sec. 108; Newman 1977,
+    Marine Hydrodynamics, ch. 4). Radiation damping and the frequency dependence are left
+    out: benchmarks/floe_added_mass_bem.py compares it with a BEM solution.
+    """
+    a_eq = np.sqrt(np.asarray(area_m2, float) / np.pi)
+    return 4.0 / 3.0 * water_density_kg_m3 * a_eq ** 3
 
 
 def prism_inertia(mass, n_sides, radius, thickness):
@@ -90,6 +108,9 @@ def water_law(w: WaterSettings) -> Water:
     s.c_form = w.form_drag
     s.c_skin = w.skin_drag
     s.c_vert = w.heave_drag
+    if w.form_drag_width not in FORM_DRAG_WIDTHS:
+        raise ValueError(f"form_drag_width: allowed {', '.join(FORM_DRAG_WIDTHS)}")
+    s.projected_width = 1 if w.form_drag_width == "projected" else 0
     return s
 
 
@@ -112,9 +133,10 @@ class FloeModel:
     `radius_m`, thickness `thickness_m` and density `density_kg_m3` (each per floe or one
     for all), with the contact law and the water they feel.
 
-    `host` holds numpy copies (mass kg, area m2, thickness m, radius m, n_sides, inradius m,
-    density kg/m3); `mass`, `inertia` (principal moments, kg m2), `n_sides`, `radius`,
-    `thickness` and `area` are the device arrays the kernels read. `rest_speed_m_s` None
+    `host` holds numpy copies (mass kg, heave added mass kg, area m2, thickness m, radius m,
+    n_sides, inradius m, density kg/m3); `mass`, `heave_added_mass` (a33, zero where
+    water.floe_heave_added_mass is off), `inertia` (principal moments, kg m2), `n_sides`,
+    `radius`, `thickness` and `area` are the device arrays the kernels read. `rest_speed_m_s` None
     keeps the fixed culling thresholds REST_SPEED_M_S and REST_FORCE_FRACTION; a speed sets
     both from it (see `rest_force_fraction`).
     """
@@ -136,11 +158,14 @@ class FloeModel:
         area = np.where(n_sides == 0, np.pi * radius ** 2,
                         0.5 * n_sides * radius ** 2 * np.sin(2 * np.pi / np.maximum(n_sides, 1)))
         mass = rho_i * area * thick
+        a33 = (heave_added_mass(self.water.density_kg_m3, area) if self.water.floe_heave_added_mass
+               else np.zeros(n))
         self.radius_max = float(radius.max()) if n else 0.0
-        self.host = dict(mass=mass, area=area, thickness=thick, radius=radius, n_sides=n_sides,
-                         inradius=np.where(n_sides == 0, radius, radius * c), density=rho_i)
+        self.host = dict(mass=mass, heave_added_mass=a33, area=area, thickness=thick, radius=radius,
+                         n_sides=n_sides, inradius=np.where(n_sides == 0, radius, radius * c), density=rho_i)
         f64 = wp.float64
         self.mass = wp.array(mass, dtype=f64, device=d)
+        self.heave_added_mass = wp.array(a33, dtype=f64, device=d)
         self.inertia = wp.array(prism_inertia(mass, n_sides, radius, thick), dtype=wp.vec3d, device=d)
         self.n_sides = wp.array(n_sides, dtype=wp.int32, device=d)
         self.radius = wp.array(radius, dtype=f64, device=d)
@@ -171,9 +196,10 @@ class FloeModel:
                                          self.radius_max, h_max)
 
     def heave_omega(self) -> np.ndarray:
-        """Each floe's heave frequency sqrt(rho_w g / (rho_i h)) (rad/s)."""
+        """Each floe's heave frequency sqrt(rho_w g A / (m + a33)) (rad/s)."""
         rho_i = self.host["mass"] / (self.host["area"] * self.host["thickness"])
-        return calibration.heave_omega(self.water.density_kg_m3, rho_i, self.host["thickness"])
+        return calibration.heave_omega(self.water.density_kg_m3, rho_i, self.host["thickness"],
+                                       self.host["heave_added_mass"] / self.host["area"])
 
     def stable_dt(self, safety: float = 0.1) -> float:
         """The contact step (s): `safety` over the highest of the contact and heave

@@ -87,8 +87,9 @@ class FloeState:
         histories as the kernels take them (see floe_arrays): the arrays themselves, so one
         view serves the whole run."""
         floes = struct_from(Floes, None, x=self.x, q=self.q, v=self.v, w=self.w, mass=model.mass,
-                            inertia=model.inertia, n_sides=model.n_sides, radius=model.radius,
-                            thickness=model.thickness, area=model.area)
+                            heave_added_mass=model.heave_added_mass, inertia=model.inertia,
+                            n_sides=model.n_sides, radius=model.radius, thickness=model.thickness,
+                            area=model.area)
         return (floes, struct_from(Loads, self),
                 [struct_from(ContactHistory, h) for h in self.history])
 

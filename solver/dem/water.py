@@ -5,7 +5,7 @@ import warp as wp
 
 from .constants import F0, F1, HALF
 from .floe_arrays import Floe, Load
-from .geometry import PI
+from .geometry import PI, local_outline_point
 
 
 @wp.struct
@@ -15,6 +15,7 @@ class Water:
     c_form: wp.float64         # form drag on the submerged side area
     c_skin: wp.float64         # skin friction on the bottom
     c_vert: wp.float64         # normal drag of the bottom in heave
+    projected_width: int       # 1: form drag on the outline's width across the flow; 0: on 2 R
 
 
 @wp.func
@@ -96,6 +97,25 @@ def area_rule_next(rule: AreaRule, k: int) -> AreaRule:
     return rule
 
 
+@wp.func
+def width_across(rot: wp.mat33d, n_sides: int, radius: wp.float64, uh: wp.vec3d) -> wp.float64:
+    """The floe outline's width (m) projected on the horizontal normal to the flow uh: the
+    spread (max - min) of its vertices' coordinates across uh, turned by the floe's
+    orientation; a circle's 2 R; 2 R where uh is zero (no drag then)."""
+    speed = wp.length(uh)
+    if n_sides == 0 or speed == F0:
+        return wp.float64(2.0) * radius
+    across = wp.vec3d(-uh[1] / speed, uh[0] / speed, F0)
+    lo = radius
+    hi = -radius
+    for k in range(n_sides):
+        p = local_outline_point(n_sides, radius, k)
+        c = wp.dot(rot * wp.vec3d(p[0], p[1], F0), across)
+        lo = wp.min(lo, c)
+        hi = wp.max(hi, c)
+    return hi - lo
+
+
 @wp.struct
 class WaterLoad:
     force: wp.vec3d
@@ -107,7 +127,8 @@ class WaterLoad:
 @wp.func
 def water_column(acc: WaterLoad, water: Water, centre: wp.vec3d, rot: wp.mat33d, v: wp.vec3d,
                  omega: wp.vec3d, u_water: wp.vec3d, h: wp.float64, area: wp.float64,
-                 lx: wp.float64, ly: wp.float64, weight: wp.float64, radius: wp.float64) -> WaterLoad:
+                 lx: wp.float64, ly: wp.float64, weight: wp.float64, n_sides: int,
+                 radius: wp.float64) -> WaterLoad:
     """Buoyancy and drag of one column of the floe (footprint point (lx, ly), area weight).
 
     Buoyancy rho_w g A_k s, s = clamp(-z_bottom, 0, h) the submerged length, upward at the
@@ -115,8 +136,10 @@ def water_column(acc: WaterLoad, water: Water, centre: wp.vec3d, rot: wp.mat33d,
     tilted floe has its true metacentric height GM = KB + I_wp/V - KG (applied at the
     bottom instead, the KB term would be lost and near-cubic floes would capsize). Drag
     against the water velocity u: skin friction 1/2 rho_w C_skin A_k |u_h| u_h on the bottom,
-    form drag 1/2 rho_w C_form (2 R s) |u_h| u_h shared by area over the side, and heave
-    drag 1/2 rho_w C_vert A_k |u_z| u_z.
+    form drag 1/2 rho_w C_form (W s) |u_h| u_h shared by area over the side, and heave
+    drag 1/2 rho_w C_vert A_k |u_z| u_z. W is the outline's width across the column's u_h
+    (`width_across`: a square's side s head-on, s sqrt 2 corner first), or 2 R with
+    water.projected_width off (the old rule, which overstates a square's by up to 41 %).
     """
     a_k = weight * area
     bottom = centre + rot * wp.vec3d(lx, ly, -HALF * h)
@@ -126,7 +149,10 @@ def water_column(acc: WaterLoad, water: Water, centre: wp.vec3d, rot: wp.mat33d,
     if sub > F0:
         u = v + wp.cross(omega, r_k) - u_water
         uh = wp.vec3d(u[0], u[1], F0)
-        side = water.c_form * wp.float64(2.0) * radius * sub * weight
+        width = wp.float64(2.0) * radius
+        if water.projected_width == 1:
+            width = width_across(rot, n_sides, radius, uh)
+        side = water.c_form * width * sub * weight
         drag = -uh * (HALF * water.rho * (water.c_skin * a_k + side) * wp.length(uh))
         drag = drag - wp.vec3d(F0, F0, HALF * water.rho * water.c_vert * a_k * wp.abs(u[2]) * u[2])
         f = f + drag
@@ -146,7 +172,8 @@ def water_load(water: Water, centre: wp.vec3d, rot: wp.mat33d, v: wp.vec3d, omeg
     rule = area_rule(n_sides, radius)
     for k in range(rule.count):
         p = area_point(rule, k)
-        wl = water_column(wl, water, centre, rot, v, omega, u_water, h, area, p[0], p[1], p[2], radius)
+        wl = water_column(wl, water, centre, rot, v, omega, u_water, h, area, p[0], p[1], p[2], n_sides,
+                          radius)
         rule = area_rule_next(rule, k)
     return wl
 
