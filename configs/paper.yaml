@@ -48,7 +48,8 @@ base:
     poisson_ratio: 0.3
     friction_ice_hull: 0.1      # Finnish-Swedish Ice Class Rules value
   ship: {}                      # the reference ship: the schema's defaults (STUDY.md)
-  # heave added mass and form drag on the projected width (the defaults): docs/model.md#floe-added-mass-and-drag
+  # the floes' heave added mass and projected form-drag width (the defaults); see
+  # docs/model.md#floe-added-mass-and-drag
   water: {floe_heave_added_mass: true, form_drag_width: projected}
   # The DEM step is time_step_safety / omega_max: 0.2 is 0.1 of the stability limit and
   # about 11 steps per contact (the library's default is 0.1). configs/convergence.yaml
