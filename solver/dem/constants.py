@@ -28,6 +28,10 @@ OVERLAP_RECOVERY_M_S = wp.constant(wp.float64(0.05))
 DETERMINISTIC = os.environ.get("BRASH_TURN_DETERMINISTIC", "1") != "0"
 # Warp keeps options per Python module: each module that defines kernels passes these to
 # wp.set_module_options (the @wp.func stages compile into the module of the kernel calling them).
-KERNEL_OPTIONS = {"enable_backward": False,
+# fuse_fp False: no multiply-add contraction. CUDA's compiler fuses a * b + c wherever the
+# code's shape lets it, so a change that only regroups the source changed CUDA results (the
+# force kernel's stages, 3453aca: 1265 against 1274 fused multiply-adds in its PTX). Unfused,
+# both devices compute the operations as written; the CPU never fused, and is unchanged.
+KERNEL_OPTIONS = {"enable_backward": False, "fuse_fp": False,
                   "deterministic": wp.DeterministicMode.RUN_TO_RUN if DETERMINISTIC
                   else wp.DeterministicMode.NOT_GUARANTEED}

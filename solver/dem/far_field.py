@@ -5,6 +5,10 @@ from __future__ import annotations
 
 import warp as wp
 
+from .constants import KERNEL_OPTIONS
+
+wp.set_module_options(KERNEL_OPTIONS)
+
 
 @wp.func
 def set_frozen(i: int, far: int, frozen: wp.array(dtype=wp.int32), awake: wp.array(dtype=wp.int32),

@@ -12,8 +12,11 @@ from __future__ import annotations
 import numpy as np
 import warp as wp
 
+from ..dem.constants import KERNEL_OPTIONS
 from .jet import far_wake
 from .panels import HullPanels, PanelTree
+
+wp.set_module_options(KERNEL_OPTIONS)
 
 # Treecode opening criterion: a node is expanded where its size is below this fraction of
 # the distance (velocity error below 0.6 % of the ship's speed at floe depth, tests/flow/test_flow.py).
