@@ -1,6 +1,7 @@
 """Open-water manoeuvres on one CPU core, timed: the reference ship's 15/25/35 deg turns and
-10/10, 20/20 zig-zags, and the KVLCC2 (L7) of the MMG standard method with its published
-coefficients (solver.ship.mmg.kvlcc2_l7) in a 35 deg turn and a 10/10 zig-zag.
+10/10, 20/20 zig-zags (with the schema's calibration and the previous one), and the KVLCC2
+(L7) of the MMG standard method with its published coefficients (solver.ship.mmg.kvlcc2_l7)
+in a 35 deg turn and a 10/10 zig-zag.
 
     python benchmarks/open_water_manoeuvres.py
 
@@ -26,13 +27,22 @@ from solver.ship.manoeuvre import run_open_water
 from solver.ship.mmg import kvlcc2_l7, simulate
 from solver.ship.steering import ZigZag
 
+# The calibration before the rule-sized rudder (7dfeef7): a rudder of 1/220 of L T fitted with
+# X'_vr to V2, N'_r Kijima's; docs/validation.md#a-rudder-of-a-real-size
+PREVIOUS_CALIBRATION = {"rudder": {"area_m2": 0.0155255}, "n_r": None, "x_vr": -0.308879}
 
-def reference_ship() -> None:
+
+def reference_ship(ship_overrides: dict | None = None, label: str = "the schema's defaults") -> None:
     study = load_study("configs/paper.yaml")
-    base = study.cases["V2"]
+    base = copy.deepcopy(study.cases["V2"])
+    for key, value in (ship_overrides or {}).items():
+        if isinstance(value, dict):
+            base["ship"][key].update(value)
+        else:
+            base["ship"][key] = value
     t0 = time.perf_counter()
     ship = ship_from_case(base)
-    print(f"reference ship built in {time.perf_counter() - t0:.1f} s")
+    print(f"reference ship ({label}) built in {time.perf_counter() - t0:.1f} s")
     for rudder in (15, 25, 35):
         case = copy.deepcopy(base)
         case["manoeuvre"]["rudder_angle_deg"] = rudder
@@ -91,4 +101,5 @@ def kvlcc2() -> None:
 
 if __name__ == "__main__":
     reference_ship()
+    reference_ship(PREVIOUS_CALIBRATION, "the previous calibration")
     kvlcc2()

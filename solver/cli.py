@@ -239,8 +239,8 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--sweep", required=True, metavar="NAME", help="sweep of the study")
     p.add_argument("--allowance-m", type=float, default=2.0, metavar="M", help="for the paths in ice (2 m)")
     p = _verb(verbs, "calibrate-ship", _calibrate_ship, "calibrate the ship to the open-water turn",
-              "Fit the propeller pitch ratio to the self-propulsion point and the rudder area and "
-              "X'_vr to the open-water turn's tactical diameter and steady speed "
+              "Fit the propeller pitch ratio to the self-propulsion point and the hull's N'_r and "
+              "X'_vr (at the case's rudder) to the open-water turn's tactical diameter and steady speed "
               "(solver.ship.calibrate); prints the values for the schema's defaults.")
     p.add_argument("--study", default="configs/paper.yaml", metavar="STUDY.yaml")
     p.add_argument("--case", default="V2", dest="case_id", metavar="ID")

@@ -449,25 +449,37 @@ $defs:
             type: number
             exclusiveMinimum: 0
             maximum: 100
-            default: 0.0155255
+            default: 0.0519363
             description: >
-              Movable rudder area; not published. Calibrated (python -m solver calibrate-ship)
-              to the open-water 35 deg tactical diameter of V2, 37.239 m.
+              Movable rudder area; not published. DNV's guidance for a minimum rudder,
+              (Lpp T / 100) (1 + 25 (B / Lpp)^2) of the default ship (1.52 % of Lpp T;
+              solver.ship.estimate.dnv_rudder_area_m2, docs/validation.md#a-rudder-of-a-real-size).
           span_m:
             type: number
             exclusiveMinimum: 0
             maximum: 50
             default: 0.338
-            description: Rudder height H_R, 0.75 of the draught (as the KVLCC2 model's 0.345 m of 0.46 m).
+            description: >
+              Rudder height H_R, 0.75 of the draught (as the KVLCC2 model's 0.345 m of 0.46 m);
+              with the default area an aspect ratio H_R^2 / A_R of 2.2.
       x_vr:
         type: number
         minimum: -2
         maximum: 2
-        default: -0.308879
+        default: -0.388874
         description: >
           The hull's surge coefficient X'_vr (drift-yaw coupling), which sets the speed loss
-          in a turn. Calibrated with the rudder area (python -m solver calibrate-ship) to the
-          steady turning speed of V2, 0.841 m/s (the KVLCC2 value is 0.002).
+          in a turn. Calibrated with N'_r (python -m solver calibrate-ship) to the steady
+          turning speed of V2, 0.841 m/s (the KVLCC2 value is 0.002).
+      n_r:
+        type: [number, "null"]
+        minimum: -2
+        maximum: 0
+        default: -0.0748412
+        description: >
+          The hull's yaw damping N'_r (MMG non-dimensional). Calibrated with X'_vr (python -m
+          solver calibrate-ship) to the open-water 35 deg tactical diameter of V2, 37.239 m;
+          null: the Kijima et al. (1990) estimate from the main dimensions.
       hull_mesh:
         type: [string, "null"]
         default: null

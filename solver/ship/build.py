@@ -2,8 +2,8 @@
 
 Coefficients: estimated from the main dimensions (solver.ship.estimate), the open-water
 curves from the Wageningen B-series (solver.ship.open_water) with the case's pitch ratio,
-the calibrated rudder area and pitch ratio from the case (schema defaults), and finally
-whatever the case's `ship.mmg` gives explicitly, which replaces all of those.
+the rule-sized rudder and the calibrated X'_vr and N'_r from the case (schema defaults),
+and finally whatever the case's `ship.mmg` gives explicitly, which replaces all of those.
 """
 
 from __future__ import annotations
@@ -124,6 +124,8 @@ def mmg_from_case(case: dict, hydro, design_speed: float) -> MMGShip:
             raise CaseError(f"ship.mmg.{key}", "unknown MMG coefficient; allowed: "
                             + ", ".join(sorted(fields)))
     base = dict(coeffs, kt=kt, kq=kq, x_vr=cfg["x_vr"])
+    if cfg["n_r"] is not None:          # the calibrated yaw damping in place of Kijima's
+        base["n_r"] = cfg["n_r"]
     base.update({k: (tuple(v) if isinstance(v, list) else v) for k, v in given.items()})
     ship = MMGShip(lpp_m=cfg["lpp_m"], beam_m=cfg["beam_m"], draught_m=cfg["draught_m"],
                    displacement_m3=cfg["mass_kg"] / rho, x_g_m=x_g,

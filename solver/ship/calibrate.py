@@ -3,10 +3,12 @@ and rudder coefficients against V2 and the self-propulsion point).
 
 1. Self-propulsion: the Wageningen B-series pitch ratio P/D at which the straight-ahead
    surge force is zero at the approach speed and the case's rev/s (bisection).
-2. The 35 deg turn of V2: the rudder area A_R (not published) and the hull's X'_vr (the
-   surge force of the drift-yaw coupling, which sets the speed loss in the turn) so that
-   the tactical diameter and the steady speed are the published 37.239 m and 0.841 m/s
-   (Newton's method on the two, with finite-difference slopes).
+2. The 35 deg turn of V2: with the rudder sized by a rule (ship.rudder.area_m2, DNV's
+   minimum-area guidance; the span kept, so the aspect ratio and lift slope follow), the
+   hull's yaw damping N'_r and X'_vr (the surge force of the drift-yaw coupling, which sets
+   the speed loss in the turn) so that the tactical diameter and the steady speed are the
+   published 37.239 m and 0.841 m/s (Newton's method on the two, with finite-difference
+   slopes).
 
 `python -m solver calibrate-ship` runs both and prints the values that the schema's
 defaults hold; tests/ship/test_ship_model.py checks the defaults meet the targets.
@@ -20,7 +22,7 @@ import dataclasses
 import numpy as np
 
 from ..manoeuvre_metrics import turning_metrics
-from .build import mmg_from_case, ship_from_case
+from .build import ship_from_case
 from .manoeuvre import run_open_water
 from .open_water import WageningenB
 from .ship import ShipState
@@ -60,18 +62,16 @@ def turn_figures(case: dict, ship=None):
 
 def calibrate_turn(case: dict, tactical_diameter_m: float = 37.239,
                    steady_speed_m_s: float = 0.841, iterations: int = 12, tol: float = 1e-5):
-    """(rudder area m^2, X'_vr) meeting both targets; `case` is the V2 case."""
+    """(N'_r, X'_vr, figures) meeting both targets at the case's rudder; `case` is the V2
+    case. N'_r starts from the case's (Kijima's estimate where it is null) and stays
+    negative: the Newton step is on log(-N'_r)."""
     base_ship = ship_from_case(case)
     target = np.array([tactical_diameter_m, steady_speed_m_s])
-    p = np.array([np.log(case["ship"]["rudder"]["area_m2"]), case["ship"]["x_vr"]])
+    p = np.array([np.log(-base_ship.mmg.n_r), case["ship"]["x_vr"]])
 
     def figures(params):
-        # Rebuild the coefficients: the rudder's lift slope follows its aspect ratio.
-        trial = copy.deepcopy(case)
-        trial["ship"]["rudder"]["area_m2"] = float(np.exp(params[0]))
-        trial["ship"]["x_vr"] = float(params[1])
-        mmg = mmg_from_case(trial, base_ship.hydro, case["manoeuvre"]["approach_speed_m_s"])
-        return np.array(turn_figures(trial, dataclasses.replace(base_ship, mmg=mmg)))
+        trial = dataclasses.replace(base_ship.mmg, n_r=-float(np.exp(params[0])), x_vr=float(params[1]))
+        return np.array(turn_figures(case, dataclasses.replace(base_ship, mmg=trial)))
 
     for _ in range(iterations):
         f = figures(p)
@@ -84,7 +84,7 @@ def calibrate_turn(case: dict, tactical_diameter_m: float = 37.239,
             q[j] += h
             jac[:, j] = (figures(q) - f) / target / h
         p = p - np.linalg.solve(jac, err)
-    return float(np.exp(p[0])), float(p[1]), figures(p)
+    return -float(np.exp(p[0])), float(p[1]), figures(p)
 
 
 def calibrate(case: dict) -> dict:
@@ -92,10 +92,10 @@ def calibrate(case: dict) -> dict:
     case = copy.deepcopy(case)
     pitch = calibrate_pitch_ratio(case)
     case["ship"]["propeller"]["pitch_ratio"] = pitch
-    area, x_vr, (td, speed) = calibrate_turn(case)
-    case["ship"]["rudder"]["area_m2"], case["ship"]["x_vr"] = area, x_vr
+    n_r, x_vr, (td, speed) = calibrate_turn(case)
+    case["ship"]["n_r"], case["ship"]["x_vr"] = n_r, x_vr
     ship = ship_from_case(case)
     straight = ship.loads(ShipState(u=case["manoeuvre"]["approach_speed_m_s"]), 0.0)
-    return {"ship.propeller.pitch_ratio": pitch, "ship.rudder.area_m2": area, "ship.x_vr": x_vr,
+    return {"ship.propeller.pitch_ratio": pitch, "ship.n_r": n_r, "ship.x_vr": x_vr,
             "tactical_diameter_m": td, "steady_speed_m_s": speed,
             "straight_thrust_N": straight["thrust"], "straight_torque_N_m": straight["torque"]}

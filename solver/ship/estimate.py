@@ -33,6 +33,7 @@ Yoshimura 2015): forces over 1/2 rho L d U^2, moments over 1/2 rho L^2 d U^2, ma
   criteria: more than IMO A751 requirements alone", after Kijima's regressions).
   Where no regression was found the KVLCC2 values of the standard method are kept (a full
   form of similar C_b): x'_H, gamma_R, l'_R, epsilon, kappa, x'_R, x'_P, C1, C2.
+* Rudder area (not published for the study's ship; a rule fixes it, see dnv_rudder_area_m2).
 """
 
 from __future__ import annotations
@@ -60,6 +61,16 @@ def holtrop_thrust_deduction(lwl, beam, draught, propeller_diameter, cp, lcb_pct
     return (0.25014 * (beam / lwl) ** 0.28956
             * (math.sqrt(beam * draught) / propeller_diameter) ** 0.2624
             / (1.0 - cp + 0.0225 * lcb_pct) ** 0.01762)
+
+
+def dnv_rudder_area_m2(lpp_m: float, draught_m: float, beam_m: float) -> float:
+    """The movable rudder area of DNV's guidance for a minimum rudder, A_R = (L T / 100)
+    (1 + 25 (B / L)^2) (m^2): a fraction of the lateral area L T that grows with the
+    beam, since a broad ship is less stable on course. Its source (a guidance note of DNV's
+    Rules for Classification of Ships on rudders) was confirmed only at second hand:
+    docs/validation.md#a-rudder-of-a-real-size. For the study's ship, 1.52 % of L T, as
+    Wartsila's encyclopedia's "about 1.5 % of L T for ships of usual width"."""
+    return lpp_m * draught_m / 100.0 * (1.0 + 25.0 * (beam_m / lpp_m) ** 2)
 
 
 def estimate_coefficients(lpp, beam, draught, displacement, wetted_surface, lwl,

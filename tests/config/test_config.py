@@ -127,6 +127,8 @@ def test_defaults_are_filled_from_the_schema():
      "sweeps.rudder.parameters.manoeuvre.rudder_angel_deg: unknown key 'rudder_angel_deg'"),
     (lambda c: c["sweeps"]["shape"]["overrides"]["ice"].update(concentration=2),
      "sweeps.shape.overrides.ice.concentration: 2 is out of range; allowed range 0.01 <="),
+    (lambda c: c["base"]["ship"].update(n_r=0.1),
+     "base.ship.n_r: 0.1 is out of range; allowed range -2 <= n_r <= 0"),
     (lambda c: c.update(realizations=0), "realizations: 0 is out of range; allowed range 1 <="),
     (lambda c: c.update(stdy="x"), "unknown key 'stdy'"),
     (lambda c: c["base"].pop("ice"), "base: missing required key 'ice'"),

@@ -1,5 +1,6 @@
-"""The reference ship in open water: self-propulsion, the calibrated V2 turn, mirror
-symmetry, the vertical modes, and a user's mesh in place of the parametric hull."""
+"""The reference ship in open water: self-propulsion, the calibrated V2 turn, the
+rule-sized rudder, mirror symmetry, the vertical modes, and a user's mesh in place of the
+parametric hull."""
 
 import copy
 import math
@@ -11,6 +12,8 @@ from solver.config import load_study
 from solver.constants import GRAVITY_M_S2
 from solver.manoeuvre_metrics import turning_metrics
 from solver.ship.build import ship_from_case
+from solver.ship.calibrate import calibrate_turn
+from solver.ship.estimate import dnv_rudder_area_m2
 from solver.ship.manoeuvre import run_open_water
 from solver.ship.ship import ShipState
 
@@ -47,10 +50,40 @@ def test_self_propulsion_point_holds_the_approach_speed(paper, ship):
 
 
 def test_v2_turn_meets_the_published_figures(paper, ship):
+    """The schema's calibration (python -m solver calibrate-ship) meets V2 within 1 %."""
     tr, m = turn(ship, paper.cases["V2"])
-    assert m.tactical_diameter_m == pytest.approx(V2_TACTICAL_DIAMETER_M, rel=0.03)
-    assert m.steady_speed_m_s == pytest.approx(V2_STEADY_SPEED_M_S, rel=0.03)
+    assert m.tactical_diameter_m == pytest.approx(V2_TACTICAL_DIAMETER_M, rel=0.01)
+    assert m.steady_speed_m_s == pytest.approx(V2_STEADY_SPEED_M_S, rel=0.01)
     assert tr["y0"][-1] < 0 and tr["heading"][-1] < 0     # starboard turn: towards -y, CW
+
+
+def test_the_default_rudder_is_dnvs_minimum_for_the_default_ship(paper, ship):
+    """DNV's minimum rudder area A_R = (L T / 100)(1 + 25 (B/L)^2), by hand for Lpp 7.571 m,
+    T 0.451 m, B 1.093 m: L T = 3.414521 m^2, (B/L)^2 = 0.0208417, so A_R = 0.0341452 x
+    1.521042 = 0.0519363 m^2 (1.52 % of L T; the schema holds 6 figures). The span is kept
+    at 0.338 m, so the aspect ratio is 0.338^2 / 0.0519363 = 2.1997 and Fujii's lift slope
+    6.13 x 2.1997 / 4.4497 = 3.0303."""
+    cfg = paper.cases["V2"]["ship"]
+    assert (cfg["lpp_m"], cfg["draught_m"], cfg["beam_m"]) == (7.571, 0.451, 1.093)
+    assert cfg["rudder"]["area_m2"] == pytest.approx(0.0519363, rel=2e-6)
+    assert ship.mmg.rudder_area_m2 == cfg["rudder"]["area_m2"]
+    assert ship.mmg.f_alpha == pytest.approx(3.0303, rel=1e-4)
+    assert cfg["rudder"]["area_m2"] == pytest.approx(dnv_rudder_area_m2(7.571, 0.451, 1.093), rel=2e-6)
+
+
+@pytest.mark.slow
+def test_calibration_from_kijimas_yaw_damping_gives_the_defaults(paper):
+    """calibrate_turn started from Kijima's N'_r (ship.n_r null) and the previous X'_vr
+    (-0.308879) ends on the schema's N'_r and X'_vr (to 1e-4: Newton stops at 1e-5 of the
+    targets) with the rudder left as the case has it."""
+    case = copy.deepcopy(paper.cases["V2"])
+    defaults = case["ship"]["n_r"], case["ship"]["x_vr"]
+    case["ship"].update(n_r=None, x_vr=-0.308879)
+    k = 2 * 0.451 / 7.571
+    assert ship_from_case(case).mmg.n_r == pytest.approx(-(0.54 * k - k * k))     # Kijima's
+    n_r, x_vr, (td, speed) = calibrate_turn(case)
+    assert (n_r, x_vr) == pytest.approx(defaults, rel=1e-4)
+    assert (td, speed) == pytest.approx((V2_TACTICAL_DIAMETER_M, V2_STEADY_SPEED_M_S), rel=1e-5)
 
 
 def test_port_and_starboard_turns_mirror(paper, ship):
