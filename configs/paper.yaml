@@ -88,8 +88,9 @@ cases:
     # never comes to rest. The base case's freeze beyond 4 m of the hull is off here: the
     # pile ahead of the bow reaches 8 m. See docs/validation.md#far-field-freeze
     dem: {freeze_behind_stern_m: 3.0, freeze_beyond_hull_m: null}
-  # The ship's rudder and propeller are calibrated to this turn (python -m solver
-  # calibrate-ship); see docs/validation.md#v2-the-open-water-35-deg-turn-a-calibration
+  # The ship's hull (N'_r, X'_vr) and propeller are calibrated to this turn (python -m
+  # solver calibrate-ship), the rudder sized by DNV's rule; see
+  # docs/validation.md#v2-the-open-water-35-deg-turn-a-calibration
   V2:
     reference_case: V2
     description: 35 deg turning circle in open water.

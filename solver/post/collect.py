@@ -160,6 +160,10 @@ def _study_variables(labels: list[str], first: dict[str, dict], study: Study,
 
 
 def _param_column(values: list):
+    """A swept parameter's values as a coordinate: numbers, else text; a section swept whole
+    (a mapping, e.g. ship.mmg) as its JSON."""
+    if any(isinstance(v, (dict, list)) for v in values):
+        return np.array(["" if v is None else json.dumps(v, sort_keys=True) for v in values], dtype=object)
     if any(isinstance(v, str) for v in values):
         return np.array(["" if v is None else str(v) for v in values], dtype=object)
     return np.array([np.nan if v is None else float(v) for v in values])

@@ -268,6 +268,18 @@ def _study_files(tmp_path, runs):
     return cases, paths
 
 
+def test_a_section_swept_whole_is_a_text_coordinate():
+    """configs/ab_rudder.yaml sweeps ship.mmg, a mapping: its coordinate is each value's JSON
+    (keys sorted, so equal mappings give equal text), '' where a case has none."""
+    from solver.post.collect import _param_column
+
+    col = _param_column([{"x_vr": -0.3, "n_r": -0.05}, None, {"n_r": -0.07, "x_vr": -0.4}])
+    assert col.dtype == object
+    assert list(col) == ['{"n_r": -0.05, "x_vr": -0.3}', "", '{"n_r": -0.07, "x_vr": -0.4}']
+    assert json.loads(col[0]) == {"x_vr": -0.3, "n_r": -0.05}
+    assert list(_param_column([15, None, 35.0])[[0, 2]]) == [15.0, 35.0]   # numbers stay numbers
+
+
 def test_collect_writes_summary_and_tidy_csv(tmp_path):
     ice = {"shape": "square", "concentration": 0.4}
     runs = [syn.circle_turn("V2", diameter_m=D, speed_m_s=U, dt=0.1, reference_case="V2"),
