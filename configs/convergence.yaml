@@ -20,7 +20,7 @@ base:
     thickness_m: 0.0492
     concentration: 0.40
     orientation_spread_deg: 360
-    region: {kind: field, x_min_m: -6.0, x_max_m: 70.0, y_min_m: -60.0, y_max_m: 6.0}
+    region: {kind: field, x_min_m: -6.0, x_max_m: 71.0, y_min_m: -73.0, y_max_m: 6.0}
     ice_free_patch: {x_min_m: -4.5, x_max_m: 4.5, y_min_m: -1.0, y_max_m: 1.0}
   contact:
     model: linear

@@ -34,9 +34,9 @@ base:
     # One field for the whole R sweep: every hull point of the 15, 25 and 35 deg turns, from
     # the execute to 360 deg of heading, 2 beams and 2 m inside it (`python -m solver extent
     # configs/paper.yaml --sweep rudder`), with ice from x = -6 m for the approach as in the
-    # study. 76 m x 66 m at 40 % is 12 540 floes, more than the study's "about 7 540": its
+    # study. 77 m x 79 m at 40 % is 15 208 floes, more than the study's "about 7 540": its
     # 56 m x 54 m field let the ship out mid-turn. See docs/model.md#the-reference-studys-settings
-    region: {kind: field, x_min_m: -6.0, x_max_m: 70.0, y_min_m: -60.0, y_max_m: 6.0}
+    region: {kind: field, x_min_m: -6.0, x_max_m: 71.0, y_min_m: -73.0, y_max_m: 6.0}
     # Kept clear around the hull at the start (Lpp 7.571 m, B 1.093 m, midship at 0).
     ice_free_patch: {x_min_m: -4.5, x_max_m: 4.5, y_min_m: -1.0, y_max_m: 1.0}
   # Contact parameters are stated only for V1; S and R use V1's (the study states none).
