@@ -34,7 +34,7 @@ base:
     # One field for the whole R sweep: every hull point of the 15, 25 and 35 deg turns, from
     # the execute to 360 deg of heading, 2 beams and 2 m inside it (`python -m solver extent
     # configs/paper.yaml --sweep rudder`), with ice from x = -6 m for the approach as in the
-    # study. 77 m x 79 m at 40 % is 15 208 floes, more than the study's "about 7 540": its
+    # study. 77 m x 79 m at 40 % is 15 207 floes, more than the study's "about 7 540": its
     # 56 m x 54 m field let the ship out mid-turn. See docs/model.md#the-reference-studys-settings
     region: {kind: field, x_min_m: -6.0, x_max_m: 71.0, y_min_m: -73.0, y_max_m: 6.0}
     # Kept clear around the hull at the start (Lpp 7.571 m, B 1.093 m, midship at 0).
@@ -67,7 +67,7 @@ base:
 
 cases:
   V1:
-    realizations: 1             # one field: a 30 min tow on the CPU, its mean good to 0.6 %
+    realizations: 1             # one field: a 20 min tow on the CPU; two fields differ by 2 %
     reference_case: V1
     description: Towed straight through a brash channel at constant speed (HSVA test).
     ice:
@@ -80,11 +80,12 @@ cases:
       packing: {method: lattice, relax_sweeps: 2, jitter: 0.5}
       # The channel's width and walls are not stated: the one thing (with at most one
       # ice-water coefficient) the study lets us fit to the HSVA resistance, 42.414 N.
-      # 3.95 m with walls is that fit; see docs/validation.md#v1-channel-width
+      # 3.85 m with walls is that fit (refit for the floes' added mass and drag: 3.95 m
+      # before); see docs/validation.md#v1-channel-width
       # The channel: 53 m ahead of the bow (at x = 3.79 m at t = 0) holds the pile that
       # the bow pushes 4-8 m ahead of it; the tow lasts 90 s at 0.474 m/s and is averaged
       # over the plateau, 60-90 s (14 m of channel, 2 hull lengths).
-      region: {kind: channel, width_m: 3.95, length_m: 53.0, start_x_m: 4.0, walls: true}
+      region: {kind: channel, width_m: 3.85, length_m: 53.0, start_x_m: 4.0, walls: true}
       ice_free_patch: null
     manoeuvre: {mode: tow, tow_speed_m_s: 0.474, duration_s: 90, averaging_start_s: 60}
     # Floes 3 m (0.4 Lpp) behind the stern are frozen for good: the wake between the walls

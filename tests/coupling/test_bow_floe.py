@@ -130,12 +130,17 @@ def test_ice_resistance_is_the_floes_water_drag(bow_run):
     water, rho_i = case["water"], case["ice"]["density_kg_m3"]
     rho, g = water["density_kg_m3"], GRAVITY_M_S2
     area, radius = SIDE * SIDE, SIDE / math.sqrt(2.0)
+    # form drag on the width across the flow: a square turned by yaw shows s (|cos| + |sin|);
+    # the old rule took 2 R at every heading
+    yaw = float(np.abs(run.floe_orientation.values[run.snapshot_time.values >= STEADY_FROM, 0]).mean())
+    width = (SIDE * (abs(math.cos(yaw)) + abs(math.sin(yaw)))
+             if water["form_drag_width"] == "projected" else 2.0 * radius)
     mass = rho_i * area * THICKNESS
     # the floe's vertical balance gives its mean submerged depth; valid while not fully under
     assert 0.0 <= f_up < (rho * area * THICKNESS - mass) * g
     submerged = (mass * g + f_up) / (rho * g * area)
     drag = 0.5 * rho * TOW_SPEED ** 2 * (water["skin_drag"] * area
-                                         + water["form_drag"] * 2.0 * radius * submerged)
+                                         + water["form_drag"] * width * submerged)
     assert resistance == pytest.approx(drag, rel=0.01)
 
 

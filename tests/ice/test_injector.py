@@ -167,6 +167,7 @@ def test_paper_fields_reach_their_targets_without_overlap(paper_fields):
 
 def test_paper_R_field_is_its_area_at_40_percent(paper_fields):
     """The R field, 77 m x 79 m (sized to hold the R sweep's turns; the study's "about 7 540
-    floes" made 56 m x 54 m, which the 15 and 25 deg turns left): 6083 x 0.40 / 0.16 floes."""
+    floes" made 56 m x 54 m, which the 15 and 25 deg turns left): 6083 x 0.40 / 0.16 =
+    15 207.5 floes, N = round(c A / a) within half a floe (the half rounds down in floats)."""
     n = paper_fields["rudder-35deg"].attrs["n_floes"]
-    assert n == round(77 * 79 * 0.40 / 0.16) == 15208
+    assert n == 15207 and abs(n - 77 * 79 * 0.40 / 0.16) <= 0.5 + 1e-9
