@@ -22,17 +22,14 @@ import math
 import capytaine as cpt
 import numpy as np
 
-RHO_W, RHO_I, G = 997.0, 900.0, 9.80665
+from solver.constants import GRAVITY_M_S2 as G
+from solver.dem.model import heave_added_mass
+
+RHO_W, RHO_I = 997.0, 900.0
 
 # name, shape, size (diameter or side, m), thickness (m)
 FLOES = [("E disc", "circle", 0.2314, 0.02), ("S square", "square", math.sqrt(0.042), 0.02),
          ("R square", "square", 0.4, 0.0492)]
-
-
-def model_a33(area_m2: float) -> float:
-    """The DEM's a33 (kg): solver.dem.model.heave_added_mass, restated so this script needs
-    only numpy next to capytaine."""
-    return 4.0 / 3.0 * RHO_W * math.sqrt(area_m2 / math.pi) ** 3
 
 
 def floe_body(shape: str, size: float, h: float, fine: int) -> cpt.FloatingBody:
@@ -69,7 +66,7 @@ def main() -> None:
         area = math.pi * size ** 2 / 4 if shape == "circle" else size * size
         a_eq = math.sqrt(area / math.pi)
         mass = RHO_I * area * h
-        a33 = model_a33(area)
+        a33 = float(heave_added_mass(RHO_W, area))   # the DEM's own
         stiffness = RHO_W * G * area
         omega_model = math.sqrt(stiffness / (mass + a33))
         for fine in (1, 2):
