@@ -111,6 +111,16 @@ def _densest_scale(lattice, clearance_m: float) -> float:
     return 1.0 + 4.0 * clearance_m / lattice.neighbour_m
 
 
+def _floe_count(concentration: float, region: Rect, shape: FloeShape) -> int:
+    """The field's floe count N = round(c A / a), the region's A and the floe's a."""
+    return round(concentration * region.area_m2 / shape.area_m2)
+
+
+def _clearance_m(shape: FloeShape) -> float:
+    """The gap kept between floes (m): CLEARANCE_FRACTION of the circumradius."""
+    return CLEARANCE_FRACTION * shape.circumradius_m
+
+
 def _lattice_offset(rng, lattice) -> tuple[float, float]:
     """The lattice's offset: the field's first random draw."""
     return tuple(rng.uniform(0.0, 1.0, 2) * lattice.neighbour_m)
@@ -179,7 +189,7 @@ def check_ice(ice: dict) -> tuple[FloeShape, Rect, Rect | None, str]:
     patch = patch_rect(ice.get("ice_free_patch"))
     _check_fits(ice, shape, region)
     target = ice["concentration"]
-    n_floes = round(target * region.area_m2 / shape.area_m2)
+    n_floes = _floe_count(target, region, shape)
     if n_floes > MAX_FLOES:
         most = MAX_FLOES * shape.area_m2 / region.area_m2
         raise CaseError("ice.concentration", f"{target:g} makes {n_floes} floes in this region, "
@@ -205,7 +215,7 @@ def check_ice(ice: dict) -> tuple[FloeShape, Rect, Rect | None, str]:
         # lattice's cover of the free area, and the whole floes its rows can hold (the
         # floes cut by the region's edges are lost; _most_sites).
         lattice = shape_lattice(shape)
-        scale = _densest_scale(lattice, CLEARANCE_FRACTION * shape.circumradius_m)
+        scale = _densest_scale(lattice, _clearance_m(shape))
         reach = lattice.cover(shape.area_m2) / scale ** 2 * free
         most = _most_sites(shape, lattice, scale, region, math.radians(ice["orientation_deg"]))
         if target > reach or n_floes > most:
@@ -225,8 +235,8 @@ def check_seeded_lattice(ice: dict, realization: int) -> None:
     shape, region, patch, method = check_ice(ice)
     if method != "lattice":
         return
-    n_target = round(ice["concentration"] * region.area_m2 / shape.area_m2)
-    floes = FloeSet(shape, region, patch, CLEARANCE_FRACTION * shape.circumradius_m, capacity=1)
+    n_target = _floe_count(ice["concentration"], region, shape)
+    floes = FloeSet(shape, region, patch, _clearance_m(shape), capacity=1)
     lattice = shape_lattice(shape)
     offset = _lattice_offset(np.random.default_rng(field_seed(ice, realization)), lattice)
     scale = _densest_scale(lattice, floes.clearance_m)
@@ -243,13 +253,13 @@ def inject(ice: dict, realization: int = 0) -> IceField:
     """Generate the floe field of a validated, defaults-filled `ice` case section."""
     shape, region, patch, method = check_ice(ice)
     target = ice["concentration"]
-    n_target = round(target * region.area_m2 / shape.area_m2)
+    n_target = _floe_count(target, region, shape)
     packing = ice["packing"]
     seed = field_seed(ice, realization)
     rng = np.random.default_rng(seed)
     theta0 = math.radians(ice["orientation_deg"])
     spread = math.radians(ice["orientation_spread_deg"])
-    clearance = CLEARANCE_FRACTION * shape.circumradius_m
+    clearance = _clearance_m(shape)
     floes = FloeSet(shape, region, patch, clearance, capacity=n_target)
     info = {"method": method}
     if method == "random":
