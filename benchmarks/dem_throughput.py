@@ -92,7 +92,7 @@ def main() -> None:
     devices = [d for d in devices if args.device == "all" or d.startswith(args.device)]
     print(f"{'field':<22} {'device':<8} {'floes':>8} {'dt_s':>9} {'floe-steps/s':>14}")
     for device in devices:
-        for name, case in (("V1 channel", "V1"), ("R field 40 %", "rudder-35deg-r0")):
+        for name, case in (("V1 channel", "V1-r0"), ("R field 40 %", "rudder-35deg-r0")):
             dem = dem_from_field(cases[case]["ice"], device)
             steps = args.steps or (300 if device == "cpu" else 5000)
             rate = measure(dem, steps)

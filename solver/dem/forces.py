@@ -39,7 +39,7 @@ def floe_forces(
 ):
     """Each selected floe's load (`loads`) and its bodies' reactions: its weight, the external
     force (N), the water's load (water_velocity at the floe, m/s; water_surface its surface
-    plane, see water.water_column), its contacts with floes within query_radius (m) and
+    plane, see water.add_column), its contacts with floes within query_radius (m) and
     with the bodies; the contact springs from old_history into new_history. `computed`
     marks the floes computed at the last step."""
     i = selected_floe(selection, wp.tid())

@@ -19,9 +19,9 @@ from .water import Water
 # net force is below this fraction of its weight.
 REST_SPEED_M_S = 1e-6
 REST_FORCE_FRACTION = 1e-9
-# The widths form drag acts on (see water.water_column).
+# The widths form drag acts on (see water.add_column).
 FORM_DRAG_WIDTHS = ("projected", "circumradius")
-# The surfaces the floes float on (see water.water_column and solver.flow.surface).
+# The surfaces the floes float on (see water.add_column and solver.flow.surface).
 FREE_SURFACES = ("flat", "double_body")
 
 

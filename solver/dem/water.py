@@ -7,7 +7,10 @@ import warp as wp
 
 from .constants import F0, F1, HALF
 from .floe_arrays import Floe, Load
-from .geometry import PI, local_outline_point
+from .geometry import MAX_SIDES, PI, local_outline_point
+
+# An n-gon's vertices turned by the floe's orientation, one row each (rows n.. unused).
+Outline = wp.types.matrix(shape=(MAX_SIDES, 3), dtype=wp.float64)
 
 
 @wp.struct
@@ -101,10 +104,21 @@ def area_rule_next(rule: AreaRule, k: int) -> AreaRule:
 
 
 @wp.func
-def width_across(rot: wp.mat33d, n_sides: int, radius: wp.float64, uh: wp.vec3d) -> wp.float64:
+def turned_outline(rot: wp.mat33d, n_sides: int, radius: wp.float64) -> Outline:
+    """The n-gon's vertices turned by rot (a circle's: none), made once per floe: each of its
+    columns reads them for its width (`width_across`)."""
+    outline = Outline()
+    for k in range(n_sides):
+        p = local_outline_point(n_sides, radius, k)
+        outline[k] = rot * wp.vec3d(p[0], p[1], F0)
+    return outline
+
+
+@wp.func
+def width_across(outline: Outline, n_sides: int, radius: wp.float64, uh: wp.vec3d) -> wp.float64:
     """The floe outline's width (m) projected on the horizontal normal to the flow uh: the
-    spread (max - min) of its vertices' coordinates across uh, turned by the floe's
-    orientation; a circle's 2 R; 2 R where uh is zero (no drag then)."""
+    spread (max - min) of its vertices' coordinates across uh, the vertices `turned_outline`
+    by the floe's orientation; a circle's 2 R; 2 R where uh is zero (no drag then)."""
     speed = wp.length(uh)
     if n_sides == 0 or speed == F0:
         return wp.float64(2.0) * radius
@@ -112,8 +126,7 @@ def width_across(rot: wp.mat33d, n_sides: int, radius: wp.float64, uh: wp.vec3d)
     lo = radius
     hi = -radius
     for k in range(n_sides):
-        p = local_outline_point(n_sides, radius, k)
-        c = wp.dot(rot * wp.vec3d(p[0], p[1], F0), across)
+        c = wp.dot(outline[k], across)
         lo = wp.min(lo, c)
         hi = wp.max(hi, c)
     return hi - lo
@@ -127,53 +140,71 @@ class WaterLoad:
     drag_torque: wp.vec3d
 
 
+@wp.struct
+class Column:
+    """One column of a floe (`column_at`): its submerged length (m), the lever from the floe's
+    centre to the centre of its submerged part (m), and its velocity through the water there
+    (m/s)."""
+
+    sub: wp.float64
+    lever: wp.vec3d
+    u: wp.vec3d
+
+
 @wp.func
-def water_column(acc: WaterLoad, water: Water, centre: wp.vec3d, rot: wp.mat33d, v: wp.vec3d,
-                 omega: wp.vec3d, u_water: wp.vec3d, surface: wp.vec3d, h: wp.float64,
-                 area: wp.float64, lx: wp.float64, ly: wp.float64, weight: wp.float64,
-                 n_sides: int, radius: wp.float64) -> WaterLoad:
-    """Buoyancy and drag of one column of the floe (footprint point (lx, ly), area weight).
-
-    Buoyancy rho_w g A_k s, s = clamp(-z_bottom, 0, h) the submerged length, upward at the
-    centre of the column's submerged part (bottom + s/2 along the floe's axis), so a
-    tilted floe has its true metacentric height GM = KB + I_wp/V - KG (applied at the
-    bottom instead, the KB term would be lost and near-cubic floes would capsize). Drag
-    against the water velocity u: skin friction 1/2 rho_w C_skin A_k |u_h| u_h on the bottom,
-    form drag 1/2 rho_w C_form (W s) |u_h| u_h shared by area over the side, and heave
-    drag 1/2 rho_w C_vert A_k |u_z| u_z. W is the outline's width across the column's u_h
-    (`width_across`: a square's side s head-on, s sqrt 2 corner first), or 2 R with
-    water.projected_width off (the old rule, which overstates a square's by up to 41 %).
-
-    With water.free_surface the column floats on the floe's surface plane `surface` =
-    (zeta m, d zeta/dx, d zeta/dy) about its centre: s = clamp(zeta + grad zeta . (x_k -
-    x_c) - z_bottom, 0, h), and its buoyancy is normal to that plane, rho_w g A_k s
-    (-grad zeta, 1): the hydrostatic pressure rho_w g (zeta(x) - z) of the sloping surface,
-    whose integral over the floe is rho_w g V_sub (-grad zeta, 1) exactly for a plane.
-    """
-    a_k = weight * area
+def column_at(water: Water, centre: wp.vec3d, rot: wp.mat33d, v: wp.vec3d, omega: wp.vec3d,
+              u_water: wp.vec3d, surface: wp.vec3d, h: wp.float64, lx: wp.float64,
+              ly: wp.float64) -> Column:
+    """The column of the floe at footprint point (lx, ly): s = clamp(-z_bottom, 0, h), or with
+    water.free_surface s = clamp(zeta + grad zeta . (x_k - x_c) - z_bottom, 0, h) on the
+    floe's surface plane `surface` = (zeta m, d zeta/dx, d zeta/dy) about its centre."""
+    col = Column()
     bottom = centre + rot * wp.vec3d(lx, ly, -HALF * h)
-    sub = wp.clamp(-bottom[2], F0, h)
+    col.sub = wp.clamp(-bottom[2], F0, h)
     if water.free_surface == 1:
         level = surface[0] + surface[1] * (bottom[0] - centre[0]) + surface[2] * (bottom[1] - centre[1])
-        sub = wp.clamp(level - bottom[2], F0, h)
-    r_k = rot * wp.vec3d(lx, ly, -HALF * h + HALF * sub)
+        col.sub = wp.clamp(level - bottom[2], F0, h)
+    col.lever = rot * wp.vec3d(lx, ly, -HALF * h + HALF * col.sub)
+    col.u = v + wp.cross(omega, col.lever) - u_water
+    return col
+
+
+@wp.func
+def add_column(acc: WaterLoad, water: Water, col: Column, surface: wp.vec3d, area: wp.float64,
+               weight: wp.float64, width: wp.float64) -> WaterLoad:
+    """Buoyancy and drag of one column of the floe (`column_at`, its area weight).
+
+    Buoyancy rho_w g A_k s, s the column's submerged length, upward at the centre of its
+    submerged part (bottom + s/2 along the floe's axis), so a tilted floe has its true
+    metacentric height GM = KB + I_wp/V - KG (applied at the bottom instead, the KB term
+    would be lost and near-cubic floes would capsize). Drag against the water velocity u:
+    skin friction 1/2 rho_w C_skin A_k |u_h| u_h on the bottom, form drag 1/2 rho_w C_form
+    (W s) |u_h| u_h shared by area over the side, and heave drag 1/2 rho_w C_vert A_k |u_z|
+    u_z. W (`width`) is the outline's width across the column's u_h (`width_across`: a
+    square's side s head-on, s sqrt 2 corner first), or 2 R with water.projected_width off
+    (the old rule, which overstates a square's by up to 41 %).
+
+    With water.free_surface the buoyancy is normal to the floe's surface plane, rho_w g A_k
+    s (-grad zeta, 1): the hydrostatic pressure rho_w g (zeta(x) - z) of the sloping
+    surface, whose integral over the floe is rho_w g V_sub (-grad zeta, 1) exactly for a
+    plane.
+    """
+    a_k = weight * area
+    sub = col.sub
     f = wp.vec3d(F0, F0, water.rho * water.g * a_k * sub)
     if water.free_surface == 1:
         f = wp.vec3d(-f[2] * surface[1], -f[2] * surface[2], f[2])
     if sub > F0:
-        u = v + wp.cross(omega, r_k) - u_water
+        u = col.u
         uh = wp.vec3d(u[0], u[1], F0)
-        width = wp.float64(2.0) * radius
-        if water.projected_width == 1:
-            width = width_across(rot, n_sides, radius, uh)
         side = water.c_form * width * sub * weight
         drag = -uh * (HALF * water.rho * (water.c_skin * a_k + side) * wp.length(uh))
         drag = drag - wp.vec3d(F0, F0, HALF * water.rho * water.c_vert * a_k * wp.abs(u[2]) * u[2])
         f = f + drag
         acc.drag = acc.drag + drag
-        acc.drag_torque = acc.drag_torque + wp.cross(r_k, drag)
+        acc.drag_torque = acc.drag_torque + wp.cross(col.lever, drag)
     acc.force = acc.force + f
-    acc.torque = acc.torque + wp.cross(r_k, f)
+    acc.torque = acc.torque + wp.cross(col.lever, f)
     return acc
 
 
@@ -181,13 +212,22 @@ def water_column(acc: WaterLoad, water: Water, centre: wp.vec3d, rot: wp.mat33d,
 def water_load(water: Water, centre: wp.vec3d, rot: wp.mat33d, v: wp.vec3d, omega: wp.vec3d,
                u_water: wp.vec3d, surface: wp.vec3d, n_sides: int, radius: wp.float64,
                h: wp.float64, area: wp.float64) -> WaterLoad:
-    """Sum of `water_column` over the footprint's area rule (`AreaRule`)."""
+    """Sum of `add_column` over the footprint's area rule (`AreaRule`). A polygon's turned
+    outline is made once for its columns' widths; a circle's width is 2 R."""
     wl = WaterLoad()
     rule = area_rule(n_sides, radius)
+    projected = int(0)
+    outline = Outline()
+    if water.projected_width == 1 and n_sides > 0:
+        projected = 1
+        outline = turned_outline(rot, n_sides, radius)
     for k in range(rule.count):
         p = area_point(rule, k)
-        wl = water_column(wl, water, centre, rot, v, omega, u_water, surface, h, area, p[0], p[1], p[2],
-                          n_sides, radius)
+        col = column_at(water, centre, rot, v, omega, u_water, surface, h, p[0], p[1])
+        width = wp.float64(2.0) * radius
+        if projected == 1 and col.sub > F0:
+            width = width_across(outline, n_sides, radius, wp.vec3d(col.u[0], col.u[1], F0))
+        wl = add_column(wl, water, col, surface, area, p[2], width)
         rule = area_rule_next(rule, k)
     return wl
 

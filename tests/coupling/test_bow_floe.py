@@ -15,7 +15,7 @@ rides on the stem from about 1.5 s. Over the steady part, 3 to 8 s:
    against the stem at about 60 deg of pitch, 0.3 to 0.6 m aft of where it began; the
    last check fails there.)
 2. the mean ice resistance equals the floe's water drag at the tow speed, computed here
-   from the DEM's water model (solver/dem/water.py `water_column`, summed over the area
+   from the DEM's water model (solver/dem/water.py `add_column`, summed over the area
    rule whose weights add up to 1): 1/2 rho_w U^2 (C_skin A + C_form 2 R s), where R is
    the circumradius (the model takes the side area as 2 R s whatever the floe's
    orientation), and s is the mean submerged depth. The stem pushes the floe down, so s is
