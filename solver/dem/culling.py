@@ -41,7 +41,8 @@ def sleep(
     # only a moving wall can reach a floe at rest (a floe that moves is awake anyway)
     if body_within(xi, ri + floes.thickness[i] + margin, bodies, 1, bodies.has_mesh) == 1:
         stirred = 1
-    query = wp.hash_grid_query(grid, wp.vec3(float(xi[0]), float(xi[1]), float(xi[2])), reach)
+    query = wp.hash_grid_query(grid, wp.vec3(float(xi[0]), float(xi[1]), float(xi[2])), reach,
+                               floes.field[i])
     j = int(0)
     while wp.hash_grid_query_next(query, j):
         if j != i and awake_old[j] == 1:
@@ -102,7 +103,8 @@ def classify(
         c_mesh = wp.quat_rotate_inv(bodies.mesh_orientation[0], xi - bodies.mesh_motion[0])
         near = floe_near_mesh(bodies, c_mesh, ri, hi, margin)
     if near == 0:
-        query = wp.hash_grid_query(grid, wp.vec3(float(xi[0]), float(xi[1]), float(xi[2])), reach)
+        query = wp.hash_grid_query(grid, wp.vec3(float(xi[0]), float(xi[1]), float(xi[2])), reach,
+                                   floes.field[i])
         j = int(0)
         while wp.hash_grid_query_next(query, j):
             if j != i:

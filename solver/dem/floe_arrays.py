@@ -27,6 +27,7 @@ class Floes:
     radius: wp.array(dtype=wp.float64)     # circumradius, m
     thickness: wp.array(dtype=wp.float64)  # m
     area: wp.array(dtype=wp.float64)       # of the footprint, m^2
+    field: wp.array(dtype=wp.int32)        # which ice field (FloeModel.field): fields never meet
 
 
 @wp.struct

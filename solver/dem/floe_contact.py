@@ -177,7 +177,8 @@ def add_floe_contacts(load: Load, i: int, floe: Floe, floes: Floes, grid: wp.uin
     ri = floe.radius
     hi = floe.thickness
     slot = int(0)
-    query = wp.hash_grid_query(grid, wp.vec3(float(xi_[0]), float(xi_[1]), float(xi_[2])), query_radius)
+    query = wp.hash_grid_query(grid, wp.vec3(float(xi_[0]), float(xi_[1]), float(xi_[2])), query_radius,
+                               floes.field[i])   # its own field's floes alone
     j = int(0)
     while wp.hash_grid_query_next(query, j):
         if j == i:

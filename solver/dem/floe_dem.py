@@ -15,8 +15,8 @@ class FloeDEM:
     `model` (FloeModel: what does not change), `state` (FloeState: what does), `bodies`
     (Bodies: walls and the hull mesh), `stepper` (Stepper) and `diagnostics`
     (Diagnostics). The arguments are those of the parts: x (m), yaw (rad), z (m) and fixed
-    of FloeState; n_sides to rest_speed_m_s of FloeModel; mesh_moving and zone_x_m of Bodies;
-    dt (s), dt_safety, interval_s to track_energy of Stepper.
+    of FloeState; n_sides to rest_speed_m_s and field of FloeModel; mesh_moving and zone_x_m
+    of Bodies; dt (s), dt_safety, interval_s to track_energy of Stepper.
     """
 
     def __init__(self, x, yaw, n_sides, radius_m, thickness_m, density_kg_m3,
@@ -25,9 +25,9 @@ class FloeDEM:
                  z=None, *, fixed=None, rest_speed_m_s: float | None = None,
                  interval_s: float | None = None, multirate: bool = True, cull: bool = False,
                  cull_interval: int = 10, track_energy: bool = False, mesh_moving: bool = False,
-                 zone_x_m: float = 0.0):
+                 zone_x_m: float = 0.0, field=None):
         self.model = FloeModel(n_sides, radius_m, thickness_m, density_kg_m3, contact, water,
-                               device, rest_speed_m_s)
+                               device, rest_speed_m_s, field)
         self.state = FloeState(self.model, x, yaw, z, fixed)
         self.bodies = Bodies(self.model, mesh_moving, zone_x_m)
         self.stepper = Stepper(self.model, self.state, self.bodies, dt, dt_safety, interval_s,

@@ -147,11 +147,16 @@ class FloeModel:
     `radius`, `thickness` and `area` are the device arrays the kernels read. `rest_speed_m_s` None
     keeps the fixed culling thresholds REST_SPEED_M_S and REST_FORCE_FRACTION; a speed sets
     both from it (see `rest_force_fraction`).
+
+    `field` (per floe, 0 to n_fields - 1; default all 0) batches several ice fields in one
+    model: the floes of different fields never meet, though their coordinates overlap
+    (each field's neighbours come from its own group of the hash grid), so field k steps
+    bit for bit as it would alone.
     """
 
     def __init__(self, n_sides, radius_m, thickness_m, density_kg_m3,
                  contact: ContactSettings | None = None, water: WaterSettings | None = None,
-                 device: str | None = None, rest_speed_m_s: float | None = None):
+                 device: str | None = None, rest_speed_m_s: float | None = None, field=None):
         self.device = d = device or default_device()
         self.contact = contact or ContactSettings()
         self.water = water or WaterSettings()
@@ -179,6 +184,12 @@ class FloeModel:
         self.radius = wp.array(radius, dtype=f64, device=d)
         self.thickness = wp.array(thick, dtype=f64, device=d)
         self.area = wp.array(area, dtype=f64, device=d)
+        field = np.zeros(n, np.int32) if field is None else np.asarray(field, np.int32)
+        if field.shape != (n,) or (n and field.min() < 0):
+            raise ValueError("field: one index >= 0 per floe")
+        self.n_fields = int(field.max()) + 1 if n else 1
+        self.host["field"] = field
+        self.field = wp.array(field, dtype=wp.int32, device=d)
         self.law = contact_law(self.contact, float(thick.min()) if n else 1.0)
         self.water_law = water_law(self.water)
         if rest_speed_m_s is None:

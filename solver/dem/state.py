@@ -95,7 +95,7 @@ class FloeState:
         floes = struct_from(Floes, None, x=self.x, q=self.q, v=self.v, w=self.w, mass=model.mass,
                             heave_added_mass=model.heave_added_mass, inertia=model.inertia,
                             n_sides=model.n_sides, radius=model.radius, thickness=model.thickness,
-                            area=model.area)
+                            area=model.area, field=model.field)
         return (floes, struct_from(Loads, self),
                 [struct_from(ContactHistory, h) for h in self.history])
 

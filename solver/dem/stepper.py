@@ -137,7 +137,7 @@ class Stepper:
         per_graph = self._graph_len
         for _ in range(n_steps // per_graph):
             if self.grid_outside_graph:
-                self.grid.build(st.x32, float(2.0 * self.model.radius_max))
+                self._build_grid()
             # a sleep check where the graph passes a multiple of cull_interval, as step by
             # step does (not every graph: a short graph's checks cost more than its steps)
             check = (st.steps + per_graph) // self.cull_interval > st.steps // self.cull_interval
@@ -196,6 +196,14 @@ class Stepper:
                                     float(2.0 * self.model.radius_max + widen))
         return capture.graph
 
+    def _build_grid(self) -> None:
+        """The floes' hash grid (cells of 2 R_max), grouped by ice field where the model has
+        several (a field's queries then visit its own floes alone, in the order they would
+        alone: Warp sorts by cell and group, keeping the floes' order within a group)."""
+        md = self.model
+        groups = md.field if md.n_fields > 1 else None
+        self.grid.build(self.state.x32, float(2.0 * md.radius_max), groups=groups)
+
     def _step_launches(self, parity: int, selection: Selection, dim: int,
                        query_radius: float) -> None:
         """Launch one step's kernels over dim threads: the forces of the floes `selection`
@@ -217,7 +225,7 @@ class Stepper:
         that nothing moving at CULL_SPEED_LIMIT_M_S travels more than R_max / 4 within it,
         and the neighbour query is widened by twice that."""
         st, radius_max = self.state, self.model.radius_max
-        self.grid.build(st.x32, float(2.0 * radius_max))  # allocate before capture
+        self._build_grid()  # allocate before capture
         steps0, time0 = st.steps, st.time
         for outside in (False, True):
             length = graph_steps
@@ -266,7 +274,7 @@ class Stepper:
                 sleep_check = self.cull and (st.steps + 1) % self.cull_interval == 0
         reuse_grid = m > 1 and fine_only and self.short_steps_reuse_grid
         if md.n and not reuse_grid and not (self.grid_outside_graph and self._in_capture):
-            self.grid.build(st.x32, float(2.0 * md.radius_max))
+            self._build_grid()
         if m > 1 and not fine_only:
             margin = 2.0 * CULL_SPEED_LIMIT_M_S * dt * m  # both sides moving, one long step
             classify_rates(self.device, md.n, self._floes, self._loads, self.grid,
