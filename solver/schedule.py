@@ -41,8 +41,9 @@ def work_estimate(case: dict) -> float:
         beam_m - 2 * r_m, 0.0)
     n_near = floes_per_m2 * min(region.area_m2, near_m2)
     n_touching = floes_per_m2 * min(region.area_m2, band_m2)
-    short_dt_s, ratio, _ = split_interval(ship_step_s, _contact_step_s(case, shape), _heave_omega(
-        case, shape), case["dem"]["time_step_safety"], case["dem"]["multirate"])
+    heave = _heave_omega(case, shape)
+    short_dt_s, ratio, _ = split_interval(ship_step_s, _contact_step_s(case, shape, heave), heave,
+                                          case["dem"]["time_step_safety"], case["dem"]["multirate"])
     long_steps = duration_s / (short_dt_s * ratio)
     short_steps = duration_s / short_dt_s
     return n_near * long_steps + n_touching * (short_steps - long_steps)
@@ -56,9 +57,9 @@ def _heave_omega(case: dict, shape) -> float:
                                          ice["thickness_m"], a33 / shape.area_m2))
 
 
-def _contact_step_s(case: dict, shape) -> float:
+def _contact_step_s(case: dict, shape, heave_omega: float) -> float:
     """The DEM's contact step (s): dem.time_step_s, or time_step_safety over the highest of
-    the contact and heave frequencies (solver/dem/calibration.time_step)."""
+    the contact and heave (heave_omega, rad/s) frequencies (solver/dem/calibration.time_step)."""
     if case["dem"]["time_step_s"]:
         return case["dem"]["time_step_s"]
     ice, contact = case["ice"], case["contact"]
@@ -68,4 +69,4 @@ def _contact_step_s(case: dict, shape) -> float:
         contact["model"], contact["stiffness_from"], contact["normal_stiffness_N_m"],
         contact["youngs_modulus_MPa"] * 1e6, contact["poisson_ratio"], h)
     k = calibration.max_stiffness(contact["model"], k_floe, k_body, shape.circumradius_m, h)
-    return calibration.time_step(mass, k, _heave_omega(case, shape), case["dem"]["time_step_safety"])
+    return calibration.time_step(mass, k, heave_omega, case["dem"]["time_step_safety"])

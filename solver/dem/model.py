@@ -188,7 +188,6 @@ class FloeModel:
         if field.shape != (n,) or (n and field.min() < 0):
             raise ValueError("field: one index >= 0 per floe")
         self.n_fields = int(field.max()) + 1 if n else 1
-        self.host["field"] = field
         self.field = wp.array(field, dtype=wp.int32, device=d)
         self.law = contact_law(self.contact, float(thick.min()) if n else 1.0)
         self.water_law = water_law(self.water)
