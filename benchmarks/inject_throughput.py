@@ -24,7 +24,7 @@ from solver.ice.packing import FloeSet, PackingError, place_random
 from solver.ice.regions import region_rect
 
 ROOT = Path(__file__).resolve().parents[1]
-PAPER_CASES = ("V1", "shape-circle-r0", "shape-square-r0", "shape-triangle-r0", "modulus-33.889MPa-r0",
+PAPER_CASES = ("V1-r0", "shape-circle-r0", "shape-square-r0", "shape-triangle-r0", "modulus-33.889MPa-r0",
                "rudder-35deg-r0")
 
 

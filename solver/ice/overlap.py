@@ -1,4 +1,5 @@
-"""Exact overlap tests between floes, vectorised over many pairs.
+"""Exact overlap tests between floes, vectorised over many pairs (and, for the packer's few
+pairs a trial, a scalar twin of the regular-polygon test).
 
 Convex polygons use the separating axis theorem (Gottschalk, Lin & Manocha 1996, "OBBTree";
 Ericson 2005, *Real-Time Collision Detection*, sec. 5.2.1): two convex polygons are disjoint
@@ -9,6 +10,8 @@ apart. Circles are compared by the distance of their centres.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -86,3 +89,50 @@ def regular_polygons_overlap(dx, dy, theta_a, theta_b, n_sides: int, circumradiu
     gap_b = np.maximum(dn_b - ha_plus[..., None] - h_back, -dn_b - ha_minus[..., None] - r_in)
     separated = (gap_a >= clearance_m).any(-1) | (gap_b >= clearance_m).any(-1)
     return ~separated
+
+
+class RegularPolygonPair:
+    """`regular_polygons_overlap` for one pair at a time, on Python floats.
+
+    The packer tests a handful of pairs per trial, where numpy's per-call overhead costs far
+    more than the arithmetic. This twin does the same operations in the same order, with the
+    shape's constants computed once and each floe's edge normals (`axes`) kept with the floe,
+    so its decisions are bit for bit those of the vectorised test, given that math.cos and
+    math.sin round as numpy's float64 ones do (the C library's both, with the pinned numpy;
+    tests/ice/test_geometry.py checks). It stops at the first separating axis.
+    """
+
+    def __init__(self, n_sides: int, circumradius_m: float, clearance_m: float = 0.0):
+        n, r = n_sides, circumradius_m
+        self.r, self.clearance_m = r, clearance_m
+        self.period = 2.0 * np.pi / n
+        self.half_step = np.pi / n
+        self.r_in = float(r * np.cos(np.pi / n))
+        self.h_back = r if n % 2 else self.r_in
+        self.normal_angles = (self.period * np.arange(n)).tolist()
+
+    def axes(self, theta: float) -> tuple[tuple[float, float], ...]:
+        """(cos, sin) of the edge normals of a floe turned by theta."""
+        angles = [theta + k for k in self.normal_angles]
+        return tuple(zip(map(math.cos, angles), map(math.sin, angles)))
+
+    def _support(self, angle_from_normal: float) -> float:
+        period = self.period
+        w = (angle_from_normal - self.half_step) % period  # Python's % rounds as np.mod
+        return self.r * math.cos(min(w, period - w))
+
+    def overlap(self, dx: float, dy: float, theta_a: float, axes_a, theta_b: float, axes_b) -> bool:
+        """True where a (at the origin) and b (at dx, dy) are closer than the clearance."""
+        c, r_in, h_back, support = self.clearance_m, self.r_in, self.h_back, self._support
+        rel = theta_a - theta_b
+        hb_plus, hb_minus = support(rel), support(rel + math.pi)
+        for cos_k, sin_k in axes_a:
+            dn = dx * cos_k + dy * sin_k
+            if dn - r_in - hb_minus >= c or -dn - h_back - hb_plus >= c:
+                return False
+        ha_plus, ha_minus = support(-rel), support(math.pi - rel)
+        for cos_k, sin_k in axes_b:
+            dn = dx * cos_k + dy * sin_k
+            if dn - ha_plus - h_back >= c or -dn - ha_minus - r_in >= c:
+                return False
+        return True

@@ -19,11 +19,12 @@ Every placement and every accepted move passes the same exact overlap test
 from __future__ import annotations
 
 import math
+from array import array
 from dataclasses import dataclass
 
 import numpy as np
 
-from .overlap import circle_rect_overlap, polygons_overlap, regular_polygons_overlap
+from .overlap import RegularPolygonPair, circle_rect_overlap, polygons_overlap
 from .regions import Rect
 from .shapes import FloeShape
 
@@ -37,42 +38,61 @@ class FloeSet:
 
     The cell size is the largest centre distance at which two floes can touch (2 R plus the
     clearance), so a floe's possible contacts all lie in the 3 x 3 cells around it.
+    `admissible` sees only a handful of neighbours a call, too few for numpy to pay, so it
+    works on Python floats: the centres and orientations live in compact `array`s (which
+    `x`, `y` and `theta` view as numpy arrays), each floe's edge normals in a list.
     """
 
     def __init__(self, shape: FloeShape, region: Rect, patch: Rect | None,
                  clearance_m: float, capacity: int):
         self.shape, self.region, self.patch = shape, region, patch
         self.clearance_m = clearance_m
-        self.x = np.empty(capacity)
-        self.y = np.empty(capacity)
-        self.theta = np.empty(capacity)
+        self._x, self._y, self._theta = (array("d", bytes(8 * capacity)) for _ in range(3))
+        self.x, self.y, self.theta = (np.frombuffer(a) for a in (self._x, self._y, self._theta))
+        self._axes: list = [None] * capacity
         self.n = 0
         self.cell_m = 2.0 * shape.circumradius_m + clearance_m
-        self._cells: dict[tuple[int, int], list[int]] = {}
+        # Cell (i, j) has key i * stride + j: wide enough that the 3 x 3 blocks around
+        # points of the region (j = -1 .. ny + 1) never alias.
+        self._stride = math.floor(region.width_y / self.cell_m) + 4
+        self._cells: dict[int, list[int]] = {}
+        self._pair = (None if shape.is_circle else
+                      RegularPolygonPair(shape.n_sides, shape.circumradius_m, clearance_m))
+        self._last_axes: tuple = (None, None)  # (theta, axes) of the last pair-tested trial
+        self._r, self._r_in = shape.circumradius_m, shape.inradius_m
+        # Squared centre distances: below the first the inscribed circles overlap, from the
+        # second on the circumscribed ones are clear.
+        self._touch2 = (2.0 * self._r_in + clearance_m) ** 2
+        self._reach2 = (2.0 * self._r + clearance_m) ** 2
 
-    def _cell(self, x: float, y: float) -> tuple[int, int]:
-        return (math.floor((x - self.region.x_min) / self.cell_m),
-                math.floor((y - self.region.y_min) / self.cell_m))
+    def _key(self, x: float, y: float) -> int:
+        i = math.floor((x - self.region.x_min) / self.cell_m)
+        j = math.floor((y - self.region.y_min) / self.cell_m)
+        return i * self._stride + j
 
-    def neighbours(self, x: float, y: float, exclude: int = -1) -> list[int]:
-        ci, cj = self._cell(x, y)
-        found = []
-        for i in (ci - 1, ci, ci + 1):
-            for j in (cj - 1, cj, cj + 1):
-                found.extend(self._cells.get((i, j), ()))
-        if exclude >= 0 and exclude in found:
-            found.remove(exclude)
-        return found
+    def _edge_axes(self, theta: float):
+        """Edge normals of a floe turned by theta; the last trial's are reused on its move."""
+        if self._pair is None:
+            return None
+        last_theta, axes = self._last_axes
+        return axes if theta == last_theta else self._pair.axes(theta)
+
+    def neighbours(self, x: float, y: float) -> list[list[int]]:
+        """The non-empty cells (lists of floe indices) of the 3 x 3 block around (x, y)."""
+        k, s = self._key(x, y), self._stride
+        keys = (k - s - 1, k - s, k - s + 1, k - 1, k, k + 1, k + s - 1, k + s, k + s + 1)
+        return [cell for cell in map(self._cells.get, keys) if cell]
 
     def admissible(self, x: float, y: float, theta: float, exclude: int = -1) -> bool:
         """Inside the region, clear of the patch and of every other floe (by the clearance).
 
         Cheap bounds first: the inscribed circle (radius r_in) lies inside the floe and the
         circumscribed one (R) around it, so only pairs whose centres are between 2 r_in and
-        2 R apart need the exact separating-axis test.
+        2 R apart need the exact separating-axis test (`RegularPolygonPair`, the scalar twin
+        of `regular_polygons_overlap`).
         """
         shape, c, reg = self.shape, self.clearance_m, self.region
-        r, r_in = shape.circumradius_m, shape.inradius_m
+        r, r_in = self._r, self._r_in
         margin = min(x - reg.x_min, reg.x_max - x, y - reg.y_min, reg.y_max - y)
         if margin < r_in:
             return False
@@ -85,31 +105,46 @@ class FloeSet:
                 return False
             if dist < r + c and polygons_overlap(shape.outline(x, y, theta), p.outline(), c):
                 return False
-        idx = self.neighbours(x, y, exclude)
-        if not idx:
+        xs, ys, touch2, reach2 = self._x, self._y, self._touch2, self._reach2
+        band = []
+        for cell in self.neighbours(x, y):
+            for k in cell:
+                dx, dy = xs[k] - x, ys[k] - y
+                d2 = dx * dx + dy * dy
+                if d2 < reach2 and k != exclude:
+                    if d2 < touch2:
+                        return False
+                    band.append((dx, dy, k))
+        if not band or self._pair is None:
             return True
-        dx, dy = self.x[idx] - x, self.y[idx] - y
-        d2 = dx * dx + dy * dy
-        if (d2 < (2.0 * r_in + c) ** 2).any():
-            return False
-        band = d2 < (2.0 * r + c) ** 2
-        if shape.is_circle or not band.any():
-            return True
-        return not regular_polygons_overlap(dx[band], dy[band], theta, self.theta[idx][band],
-                                            shape.n_sides, r, c).any()
+        overlap, thetas, axes_of = self._pair.overlap, self._theta, self._axes
+        axes = self._edge_axes(theta)
+        self._last_axes = (theta, axes)
+        for dx, dy, k in band:
+            if overlap(dx, dy, theta, axes, thetas[k], axes_of[k]):
+                return False
+        return True
 
     def add(self, x: float, y: float, theta: float) -> None:
         i = self.n
-        self.x[i], self.y[i], self.theta[i] = x, y, theta
-        self._cells.setdefault(self._cell(x, y), []).append(i)
+        self._set(i, x, y, theta)
+        self._cells.setdefault(self._key(x, y), []).append(i)
         self.n += 1
 
     def move(self, i: int, x: float, y: float, theta: float) -> None:
-        old, new = self._cell(self.x[i], self.y[i]), self._cell(x, y)
+        old, new = self._key(self._x[i], self._y[i]), self._key(x, y)
         if old != new:
             self._cells[old].remove(i)
             self._cells.setdefault(new, []).append(i)
-        self.x[i], self.y[i], self.theta[i] = x, y, theta
+        self._set(i, x, y, theta)
+
+    def _set(self, i: int, x: float, y: float, theta: float) -> None:
+        self._x[i], self._y[i], self._theta[i] = x, y, theta
+        self._axes[i] = self._edge_axes(float(theta))
+
+    def centre(self, i: int) -> tuple[float, float]:
+        """Floe i's centre, as Python floats."""
+        return self._x[i], self._y[i]
 
     def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         return self.x[: self.n].copy(), self.y[: self.n].copy(), self.theta[: self.n].copy()
@@ -132,7 +167,7 @@ def place_random(floes: FloeSet, n_target: int, rng: np.random.Generator,
         xs = rng.uniform(reg.x_min + r_in, reg.x_max - r_in, batch)
         ys = rng.uniform(reg.y_min + r_in, reg.y_max - r_in, batch)
         ts = theta_mean + rng.uniform(-0.5, 0.5, batch) * spread_rad
-        for x, y, t in zip(xs, ys, ts):
+        for x, y, t in zip(xs.tolist(), ys.tolist(), ts.tolist()):
             tries += 1
             if floes.admissible(x, y, t):
                 floes.add(x, y, t)
@@ -232,13 +267,15 @@ def relax(floes: FloeSet, sweeps: int, step_m: float, rng: np.random.Generator,
     if sweeps == 0 or floes.n == 0:
         return 0.0
     accepted = 0
+    home = theta_home.tolist()
     for _ in range(sweeps):
-        order = rng.permutation(floes.n)
-        dx, dy = rng.uniform(-step_m, step_m, (2, floes.n))
-        dt = rng.uniform(-0.5, 0.5, floes.n) * spread_rad
+        order = rng.permutation(floes.n).tolist()
+        dx, dy = rng.uniform(-step_m, step_m, (2, floes.n)).tolist()
+        dt = (rng.uniform(-0.5, 0.5, floes.n) * spread_rad).tolist()
         for k, i in enumerate(order):
-            x, y = floes.x[i] + dx[k], floes.y[i] + dy[k]
-            t = theta_home[i] + dt[k]
+            x0, y0 = floes.centre(i)
+            x, y = x0 + dx[k], y0 + dy[k]
+            t = home[i] + dt[k]
             if floes.admissible(x, y, t, exclude=i):
                 floes.move(i, x, y, t)
                 accepted += 1
