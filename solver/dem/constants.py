@@ -17,6 +17,7 @@ HALF = wp.constant(wp.float64(0.5))
 QUARTER = wp.constant(wp.float64(0.25))
 
 MAX_NEIGHBOURS = 16        # floe-floe contacts remembered per floe (tangential springs)
+PAIR_SLOTS = 8             # a step's pair loads a floe keeps for its higher neighbours (floe_contact)
 SAMPLES = 2 * MAX_OUTLINE  # body-contact samples per floe: outline points, top and bottom
 
 MESH_SLACK_M = wp.constant(wp.float64(1.0e-3))  # single-precision mesh queries: a safe margin

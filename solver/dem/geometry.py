@@ -108,7 +108,9 @@ def regular_support(n_sides: int, radius: wp.float64, angle: wp.float64) -> wp.f
 @wp.func
 def max_separation(ca: wp.vec2d, ya: wp.float64, na: int, ra: wp.float64,
                    cb: wp.vec2d, yb: wp.float64, nb: int, rb: wp.float64) -> wp.vec2d:
-    """(largest separation of b beyond a face of a, that face's index).
+    """(largest separation of b beyond a face of a, that face's index), or the first
+    separation > 0 found: then a's face separates the pair, and the caller needs no more
+    (most pairs the broad phase passes do not touch).
 
     Separation beyond face k (outward normal n_k, at distance r_in from a's centre):
     n_k . (c_b - c_a) - r_in - h_b(-n_k), with b's support h_b in closed form.
@@ -120,6 +122,8 @@ def max_separation(ca: wp.vec2d, ya: wp.float64, na: int, ra: wp.float64,
     for k in range(na):
         a = ya + wp.float64(2.0) * PI * wp.float64(k + 1) / wp.float64(na)
         s = wp.cos(a) * d[0] + wp.sin(a) * d[1] - r_in - regular_support(nb, rb, a + PI - yb)
+        if s > wp.float64(0.0):
+            return wp.vec2d(s, wp.float64(k))
         if s > best:
             best = s
             best_k = k

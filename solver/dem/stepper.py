@@ -12,6 +12,7 @@ from ..constants import GRAVITY_M_S2
 from .culling import check_sleep, classify_rates
 from .far_field import apply_frozen, freeze_far_field
 from .floe_arrays import Selection, struct_from
+from .floe_contact import pair_store
 from .forces import eval_floe_forces
 from .integrate import advance_mesh_body, integrate_floes
 
@@ -77,6 +78,10 @@ class Stepper:
         self._ids = wp.zeros(65, dtype=wp.int32, device=d)   # the listed floes: count, ids
         # the kernels' views of the floes, their loads and histories (the same arrays all run)
         self._floes, self._loads, self._histories = state.kernel_views(model)
+        self._pairs = pair_store(n, d)   # each step's floe pairs (scratch, see floe_contact)
+        # False: each floe evaluates all its pairs itself (twice the work, the same result
+        # bit for bit; the check of the shared evaluation). Set before the first step.
+        self.shared_pairs = True
         # which floes a launch over all of them computes: on a long step's start, or on a
         # short step inside one (fine_only); built once, not at every step
         self._all_floes = {fine_only: struct_from(Selection, state, fine_only=int(fine_only),
@@ -212,7 +217,8 @@ class Stepper:
         old, new = self._histories[parity], self._histories[1 - parity]
         eval_floe_forces(self.device, dim, self._floes, st.water_velocity, st.water_surface,
                          st.external_force, selection, st.computed, self.grid, query_radius,
-                         md.law, md.water_law, self.dt, old, new, bd.arrays, self._loads, bd.reactions)
+                         md.law, md.water_law, self.dt, old, new, self._pairs, bd.arrays, self._loads,
+                         bd.reactions, self.shared_pairs)
         if bd.mesh is not None:
             advance_mesh_body(self.device, bd.arrays, bd.reactions, bd.mesh_wrench_sum,
                               self.dt if bd.mesh_moving else 0.0)
