@@ -408,6 +408,7 @@ def find_floe_pairs(i: int, floes: Floes, grid: wp.uint64, query_radius: float, 
     xi_ = floes.x[i]
     ri = floes.radius[i]
     hi = floes.thickness[i]
+    yaw_i = yaw_of(floes.q[i])     # i is the lower floe of every pair it evaluates
     n_near = int(0)
     n_pairs = int(0)
     query = wp.hash_grid_query(grid, wp.vec3(float(xi_[0]), float(xi_[1]), float(xi_[2])), query_radius,
@@ -447,7 +448,7 @@ def find_floe_pairs(i: int, floes: Floes, grid: wp.uint64, query_radius: float, 
             kind = PAIR_UNSHARED
         pair = PairLoad()
         xj = floes.x[j]
-        pc = planar_contact(wp.vec2d(xi_[0], xi_[1]), yaw_of(floes.q[i]), int(floes.n_sides[i]), ri,
+        pc = planar_contact(wp.vec2d(xi_[0], xi_[1]), yaw_i, int(floes.n_sides[i]), ri,
                             wp.vec2d(xj[0], xj[1]), yaw_of(floes.q[j]), int(floes.n_sides[j]),
                             floes.radius[j])
         if pc.touching == 1:

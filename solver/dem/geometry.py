@@ -105,86 +105,125 @@ def regular_support(n_sides: int, radius: wp.float64, angle: wp.float64) -> wp.f
     return radius * wp.cos(wp.min(w, period - w))
 
 
+# A polygon's face normals, cos and sin of their angles (rows n.. unused).
+FaceAngles = wp.types.vector(length=MAX_SIDES, dtype=wp.float64)
+
+
+@wp.struct
+class Separation:
+    """The largest separation of b beyond a face of a (`max_separation`), that face, and the
+    normals of a's faces (made once for the pair's contact point, as `face_normal` makes
+    them: the same angles, bit for bit)."""
+
+    best: wp.float64
+    face: int
+    cos_n: FaceAngles
+    sin_n: FaceAngles
+
+
 @wp.func
 def max_separation(ca: wp.vec2d, ya: wp.float64, na: int, ra: wp.float64,
-                   cb: wp.vec2d, yb: wp.float64, nb: int, rb: wp.float64) -> wp.vec2d:
-    """(largest separation of b beyond a face of a, that face's index), or the first
-    separation > 0 found: then a's face separates the pair, and the caller needs no more
-    (most pairs the broad phase passes do not touch).
+                   cb: wp.vec2d, yb: wp.float64, nb: int, rb: wp.float64) -> Separation:
+    """The largest separation of b beyond a face of a, or the first separation > 0 found:
+    then a's face separates the pair, and the caller needs no more (most pairs the broad
+    phase passes do not touch).
 
     Separation beyond face k (outward normal n_k, at distance r_in from a's centre):
     n_k . (c_b - c_a) - r_in - h_b(-n_k), with b's support h_b in closed form.
     """
-    best = wp.float64(-1.0e30)
-    best_k = int(0)
+    r = Separation()
+    r.best = wp.float64(-1.0e30)
+    cos_n = FaceAngles()
+    sin_n = FaceAngles()
     r_in = ra * wp.cos(PI / wp.float64(na))
     d = cb - ca
     for k in range(na):
         a = ya + wp.float64(2.0) * PI * wp.float64(k + 1) / wp.float64(na)
-        s = wp.cos(a) * d[0] + wp.sin(a) * d[1] - r_in - regular_support(nb, rb, a + PI - yb)
+        c = wp.cos(a)
+        sn = wp.sin(a)
+        cos_n[k] = c
+        sin_n[k] = sn
+        s = c * d[0] + sn * d[1] - r_in - regular_support(nb, rb, a + PI - yb)
         if s > wp.float64(0.0):
-            return wp.vec2d(s, wp.float64(k))
-        if s > best:
-            best = s
-            best_k = k
-    return wp.vec2d(best, wp.float64(best_k))
-
-
-@wp.struct
-class Polygon:
-    """A regular polygon in the water plane: centre (m), yaw, sides, circumradius (m)."""
-
-    centre: wp.vec2d
-    yaw: wp.float64
-    n_sides: int
-    radius: wp.float64
+            r.best = s
+            r.face = k
+            return r
+        if s > r.best:
+            r.best = s
+            r.face = k
+    r.cos_n = cos_n
+    r.sin_n = sin_n
+    return r
 
 
 @wp.func
-def polygon(centre: wp.vec2d, yaw: wp.float64, n_sides: int, radius: wp.float64) -> Polygon:
-    p = Polygon()
-    p.centre = centre
-    p.yaw = yaw
-    p.n_sides = n_sides
-    p.radius = radius
-    return p
+def vertex(c: wp.vec2d, cos_yaw: wp.float64, sin_yaw: wp.float64, n_sides: int,
+           radius: wp.float64, k: int) -> wp.vec2d:
+    """`outline_vertex` with the yaw's cosine and sine given (made once per polygon)."""
+    p = local_outline_point(n_sides, radius, k % n_sides)
+    return wp.vec2d(c[0] + cos_yaw * p[0] - sin_yaw * p[1], c[1] + sin_yaw * p[0] + cos_yaw * p[1])
 
 
 @wp.func
 def polygon_contact(ca: wp.vec2d, ya: wp.float64, na: int, ra: wp.float64,
                     cb: wp.vec2d, yb: wp.float64, nb: int, rb: wp.float64) -> PlanarContact:
     sep_a = max_separation(ca, ya, na, ra, cb, yb, nb, rb)
-    if sep_a[0] > wp.float64(0.0):
+    if sep_a.best > wp.float64(0.0):
         return no_contact()
     sep_b = max_separation(cb, yb, nb, rb, ca, ya, na, ra)
-    if sep_b[0] > wp.float64(0.0):
+    if sep_b.best > wp.float64(0.0):
         return no_contact()
     # Reference face: the one with the larger separation (a's on ties, for symmetry of use).
     ref_is_a = int(1)
-    if sep_b[0] > sep_a[0] + wp.float64(1.0e-12):
+    if sep_b.best > sep_a.best + wp.float64(1.0e-12):
         ref_is_a = 0
-    ref = polygon(ca, ya, na, ra)  # the reference face's polygon, and the incident one
-    other = polygon(cb, yb, nb, rb)
-    k = int(sep_a[1])
-    depth = -sep_a[0]
+    # the reference face's polygon and normals, and the incident one's
+    rc = ca
+    ry = ya
+    rn = na
+    rr = ra
+    ref_cos = sep_a.cos_n
+    ref_sin = sep_a.sin_n
+    oc = cb
+    oy = yb
+    on = nb
+    orr = rb
+    other_cos = sep_b.cos_n
+    other_sin = sep_b.sin_n
+    k = sep_a.face
+    depth = -sep_a.best
     if ref_is_a == 0:
-        ref = polygon(cb, yb, nb, rb)
-        other = polygon(ca, ya, na, ra)
-        k = int(sep_b[1])
-        depth = -sep_b[0]
-    nref = face_normal(ref.yaw, ref.n_sides, k)
-    r1 = outline_vertex(ref.centre, ref.yaw, ref.n_sides, ref.radius, k)
-    r2 = outline_vertex(ref.centre, ref.yaw, ref.n_sides, ref.radius, k + 1)
+        rc = cb
+        ry = yb
+        rn = nb
+        rr = rb
+        ref_cos = sep_b.cos_n
+        ref_sin = sep_b.sin_n
+        oc = ca
+        oy = ya
+        on = na
+        orr = ra
+        other_cos = sep_a.cos_n
+        other_sin = sep_a.sin_n
+        k = sep_b.face
+        depth = -sep_b.best
+    nref = wp.vec2d(ref_cos[k], ref_sin[k])
+    cos_r = wp.cos(ry)
+    sin_r = wp.sin(ry)
+    r1 = vertex(rc, cos_r, sin_r, rn, rr, k)
+    r2 = vertex(rc, cos_r, sin_r, rn, rr, k + 1)
     # Incident edge: the face of the other polygon most opposed to the reference normal.
     inc = int(0)
     most = wp.float64(1.0e30)
-    for j in range(other.n_sides):
-        d = wp.dot(face_normal(other.yaw, other.n_sides, j), nref)
+    for j in range(on):
+        d = wp.dot(wp.vec2d(other_cos[j], other_sin[j]), nref)
         if d < most:
             most = d
             inc = j
-    p1 = outline_vertex(other.centre, other.yaw, other.n_sides, other.radius, inc)
-    p2 = outline_vertex(other.centre, other.yaw, other.n_sides, other.radius, inc + 1)
+    cos_o = wp.cos(oy)
+    sin_o = wp.sin(oy)
+    p1 = vertex(oc, cos_o, sin_o, on, orr, inc)
+    p2 = vertex(oc, cos_o, sin_o, on, orr, inc + 1)
     # Clip the incident edge to the reference face's extent along its tangent.
     t = wp.normalize(r2 - r1)
     lo = wp.dot(t, r1)
