@@ -324,7 +324,25 @@ def add_floe_contacts_alone(load: Load, i: int, floes: Floes, grid: wp.uint64,
     while wp.hash_grid_query_next(query, j):
         if j == i or may_touch(xi_, ri, hi, floes.x[j], floes.radius[j], floes.thickness[j]) == 0:
             continue
-        pair = own_pair(law, floes, old, i, j, dt)
+        # own_pair, in line: a call per neighbour would copy its struct arguments
+        a = wp.min(i, j)
+        b = wp.max(i, j)
+        xa = floes.x[a]
+        xb = floes.x[b]
+        pc = planar_contact(wp.vec2d(xa[0], xa[1]), yaw_of(floes.q[a]), int(floes.n_sides[a]),
+                            floes.radius[a], wp.vec2d(xb[0], xb[1]), yaw_of(floes.q[b]),
+                            int(floes.n_sides[b]), floes.radius[b])
+        if pc.touching == 0:
+            continue
+        xi_prev = wp.vec3d(F0, F0, F0)
+        up_prev = int(UP_NONE)
+        d0_prev = F0
+        s_i = history_slot(old.nb_id, i, j)
+        if s_i >= 0:
+            xi_prev = old.nb_xi[i, s_i]
+            up_prev = old.nb_up[i, s_i]
+            d0_prev = old.nb_d0[i, s_i]
+        pair = touching_pair(law, floes, a, b, pc, xi_prev, up_prev, d0_prev, dt)
         if pair.contact == 1:
             load = add_pair(load, i, j, pair)
             if slot < MAX_NEIGHBOURS:
