@@ -31,9 +31,8 @@ from .ship.build import flow_panel_mesh, ship_from_case
 from .ship.manoeuvre import Manoeuvre, step_ship
 from .ship.ship import Ship, ShipState
 from .variables import RUN_SERIES as SERIES  # name: (units, long_name)
+from .variables import ZONES
 
-ZONES = ("bow_port", "bow_starboard", "midship_port", "midship_starboard", "stern_port",
-         "stern_starboard")
 
 def quat_matrix(q) -> np.ndarray:
     x, y, z, w = q

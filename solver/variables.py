@@ -18,3 +18,6 @@ def _table(section: str) -> dict[str, tuple[str, str]]:
 RUN_SERIES = _table("run_series")        # run.nc's time histories (solver.simulate)
 METRICS = _table("metrics")              # metrics.nc (solver.post.metrics), the summary's columns
 SUMMARY_FSICR = _table("summary_fsicr")  # the summary's FSICR values on `case` (solver.post.collect)
+# The hull zones of run.nc's zone coordinate, in its order (solver.dem.body_contact.hull_zone)
+ZONES = ("bow_port", "bow_starboard", "midship_port", "midship_starboard", "stern_port",
+         "stern_starboard")

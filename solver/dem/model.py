@@ -11,6 +11,7 @@ import warp as wp
 from ..constants import GRAVITY_M_S2
 from ..errors import CaseError
 from . import calibration
+from .constants import choose_atomics
 from .contact_law import ContactLaw
 from .geometry import MAX_SIDES
 from .water import Water
@@ -157,6 +158,7 @@ class FloeModel:
     def __init__(self, n_sides, radius_m, thickness_m, density_kg_m3,
                  contact: ContactSettings | None = None, water: WaterSettings | None = None,
                  device: str | None = None, rest_speed_m_s: float | None = None, field=None):
+        choose_atomics()
         self.device = d = device or default_device()
         self.contact = contact or ContactSettings()
         self.water = water or WaterSettings()

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 import warp as wp
 
-from ..dem.constants import KERNEL_OPTIONS
+from ..dem.constants import KERNEL_OPTIONS, choose_atomics
 from .jet import far_wake
 from .panels import HullPanels, PanelTree
 from .surface import SurfaceModel
@@ -59,6 +59,7 @@ class FlowModel:
     def __init__(self, floes, body_vertices, body_triangles, flow_cfg: dict, propeller_at_m,
                  propeller_radius_m: float, rho: float, lpp_m: float, free_surface: bool = False,
                  floe_radius_m=None, g_m_s2: float | None = None):
+        choose_atomics()
         self.floes = floes
         self.cfg = flow_cfg
         self.panels = HullPanels(body_vertices, body_triangles) if flow_cfg["hull_flow"] else None

@@ -51,7 +51,7 @@ import numpy as np
 import warp as wp
 
 from ..constants import GRAVITY_M_S2
-from ..dem.constants import KERNEL_OPTIONS
+from ..dem.constants import KERNEL_OPTIONS, choose_atomics
 from .treecode import TreeArrays, tree_velocity
 
 wp.set_module_options(KERNEL_OPTIONS)
@@ -157,6 +157,7 @@ class SurfaceModel:
 
     def __init__(self, floes, tree: TreeArrays, body_vertices, floe_radius_m, cutoff_m: float,
                  g_m_s2: float | None = None):
+        choose_atomics()
         self.floes = floes
         self.tree = tree
         table, self.wl_x0, self.wl_dx = waterline_table(body_vertices)

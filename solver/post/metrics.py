@@ -53,8 +53,10 @@ from ..ice.field_file import read_case_ice
 from ..io import read_netcdf, write_netcdf
 from ..manoeuvre_metrics import imo_zigzag_limit_deg, speed_loss_pct, turning_metrics, zigzag_metrics
 from ..provenance import provenance_attrs
-from ..simulate import ZONES
-from ..variables import METRICS  # name -> (units, long_name), the summary's columns in order
+from ..variables import (
+    METRICS,  # name -> (units, long_name), the summary's columns in order
+    ZONES,
+)
 from .coverage import coverage_window_s, ice_coverage_share
 
 MIN_BATCHES, MAX_BATCHES = 10, 20
