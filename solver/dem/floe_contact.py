@@ -213,12 +213,52 @@ def history_slot(nb_id: wp.array2d(dtype=wp.int32), i: int, j: int) -> int:
     return -1
 
 
+@wp.struct
+class Spring:
+    """What a floe remembers of a pair from the last step: its tangential spring (m), its
+    direction (UP_NONE: they did not touch) and its start-depth offset (m)."""
+
+    xi: wp.vec3d
+    up: int
+    d0: wp.float64
+
+
+@wp.func
+def remembered(nb_id: wp.array2d(dtype=wp.int32), nb_xi: wp.array2d(dtype=wp.vec3d),
+               nb_up: wp.array2d(dtype=wp.int32), nb_d0: wp.array2d(dtype=wp.float64),
+               i: int, j: int) -> Spring:
+    """Floe i's `Spring` of its pair with j in a history (its nb_* arrays: a whole
+    ContactHistory would be copied at each call)."""
+    spring = Spring()
+    spring.up = UP_NONE
+    s = history_slot(nb_id, i, j)
+    if s >= 0:
+        spring.xi = nb_xi[i, s]
+        spring.up = nb_up[i, s]
+        spring.d0 = nb_d0[i, s]
+    return spring
+
+
+@wp.func
+def remember(nb_id: wp.array2d(dtype=wp.int32), nb_xi: wp.array2d(dtype=wp.vec3d),
+             nb_up: wp.array2d(dtype=wp.int32), nb_d0: wp.array2d(dtype=wp.float64),
+             i: int, slot: int, j: int, pair: PairLoad) -> int:
+    """Floe i's pair with j (in contact) into history slot `slot`, if the history has it;
+    the next free slot."""
+    if slot >= MAX_NEIGHBOURS:
+        return slot
+    nb_id[i, slot] = j
+    nb_xi[i, slot] = pair.xi
+    nb_up[i, slot] = pair.up
+    nb_d0[i, slot] = pair.d0
+    return slot + 1
+
+
 @wp.func
 def touching_pair(law: ContactLaw, floes: Floes, a: int, b: int, pc: PlanarContact,
-                  xi_prev: wp.vec3d, up_prev: int, d0_prev: wp.float64, dt: wp.float64) -> PairLoad:
+                  prev: Spring, dt: wp.float64) -> PairLoad:
     """The contact of floes a < b whose outlines touch (`planar_contact` pc), with the pair's
-    spring, direction and start offset from the last step (up_prev UP_NONE: it is new).
-    contact 0: it has no depth."""
+    `Spring` from the last step (up UP_NONE: it is new). contact 0: it has no depth."""
     xa = floes.x[a]
     xb = floes.x[b]
     ha = floes.thickness[a]
@@ -241,9 +281,9 @@ def touching_pair(law: ContactLaw, floes: Floes, a: int, b: int, pc: PlanarConta
     # nearer the smaller floe (the overlap's centroid for equal floes)
     p_up = (wp.vec2d(xa[0], xa[1]) * floes.radius[b] + wp.vec2d(xb[0], xb[1]) * floes.radius[a]) / (
         floes.radius[a] + floes.radius[b])
-    vert = vertical_contact(xa, floes.q[a], ha, xb, floes.q[b], hb, p_up, up_prev)
-    up = up_prev
-    if up_prev == UP_NONE:
+    vert = vertical_contact(xa, floes.q[a], ha, xb, floes.q[b], hb, p_up, prev.up)
+    up = prev.up
+    if prev.up == UP_NONE:
         up = UP_PLANE
         if vert.depth > F0 and (depth_plane <= F0 or vert.depth < depth_plane):
             up = vert.order
@@ -257,15 +297,15 @@ def touching_pair(law: ContactLaw, floes: Floes, a: int, b: int, pc: PlanarConta
     # spring at full depth. Its start depth beyond that is taken as an offset d0 that
     # shrinks with the depth and at OVERLAP_RECOVERY_M_S, so the pair is eased apart
     # instead of thrown (a numerical shortcut, rare: see docs/model.md).
-    d0 = d0_prev
-    if up_prev == UP_NONE:
+    d0 = prev.d0
+    if prev.up == UP_NONE:
         closing = dt * wp.float64(2.0) * (wp.length(floes.v[b] - floes.v[a])
                                           + wp.length(floes.w[a]) * floes.radius[a]
                                           + wp.length(floes.w[b]) * floes.radius[b])
         d0 = wp.max(depth - closing, F0)
     else:
         d0 = wp.max(wp.min(d0, depth) - OVERLAP_RECOVERY_M_S * dt, F0)
-    return pair_load(law, floes, a, b, pc, vert, up, p_up, d0, HALF * (z_lo + z_hi), xi_prev, dt)
+    return pair_load(law, floes, a, b, pc, vert, up, p_up, d0, HALF * (z_lo + z_hi), prev.xi, dt)
 
 
 @wp.func
@@ -282,10 +322,8 @@ def own_pair(law: ContactLaw, floes: Floes, old: ContactHistory, i: int, j: int,
                         int(floes.n_sides[b]), floes.radius[b])
     if pc.touching == 0:
         return PairLoad()
-    s = history_slot(old.nb_id, i, j)
-    if s < 0:
-        return touching_pair(law, floes, a, b, pc, wp.vec3d(F0, F0, F0), UP_NONE, F0, dt)
-    return touching_pair(law, floes, a, b, pc, old.nb_xi[i, s], old.nb_up[i, s], old.nb_d0[i, s], dt)
+    return touching_pair(law, floes, a, b, pc,
+                         remembered(old.nb_id, old.nb_xi, old.nb_up, old.nb_d0, i, j), dt)
 
 
 @wp.func
@@ -334,23 +372,11 @@ def add_floe_contacts_alone(load: Load, i: int, floes: Floes, grid: wp.uint64,
                             int(floes.n_sides[b]), floes.radius[b])
         if pc.touching == 0:
             continue
-        xi_prev = wp.vec3d(F0, F0, F0)
-        up_prev = int(UP_NONE)
-        d0_prev = F0
-        s_i = history_slot(old.nb_id, i, j)
-        if s_i >= 0:
-            xi_prev = old.nb_xi[i, s_i]
-            up_prev = old.nb_up[i, s_i]
-            d0_prev = old.nb_d0[i, s_i]
-        pair = touching_pair(law, floes, a, b, pc, xi_prev, up_prev, d0_prev, dt)
+        pair = touching_pair(law, floes, a, b, pc,
+                             remembered(old.nb_id, old.nb_xi, old.nb_up, old.nb_d0, i, j), dt)
         if pair.contact == 1:
             load = add_pair(load, i, j, pair)
-            if slot < MAX_NEIGHBOURS:
-                new.nb_id[i, slot] = j
-                new.nb_xi[i, slot] = pair.xi
-                new.nb_up[i, slot] = pair.up
-                new.nb_d0[i, slot] = pair.d0
-                slot = slot + 1
+            slot = remember(new.nb_id, new.nb_xi, new.nb_up, new.nb_d0, i, slot, j, pair)
     for s in range(slot, MAX_NEIGHBOURS):
         new.nb_id[i, s] = -1
     return load
@@ -444,25 +470,11 @@ def find_floe_pairs(i: int, floes: Floes, grid: wp.uint64, query_radius: float, 
         if j < i or n_pairs < 0:
             continue
         # what each floe remembers of the pair: alike, unless one was not stepped
-        xi_prev = wp.vec3d(F0, F0, F0)
-        up_prev = int(UP_NONE)
-        d0_prev = F0
-        s_i = history_slot(old.nb_id, i, j)
-        if s_i >= 0:
-            xi_prev = old.nb_xi[i, s_i]
-            up_prev = old.nb_up[i, s_i]
-            d0_prev = old.nb_d0[i, s_i]
-        xi_j = wp.vec3d(F0, F0, F0)
-        up_j = int(UP_NONE)
-        d0_j = F0
-        s_j = history_slot(old.nb_id, j, i)
-        if s_j >= 0:
-            xi_j = old.nb_xi[j, s_j]
-            up_j = old.nb_up[j, s_j]
-            d0_j = old.nb_d0[j, s_j]
+        prev = remembered(old.nb_id, old.nb_xi, old.nb_up, old.nb_d0, i, j)
+        prev_j = remembered(old.nb_id, old.nb_xi, old.nb_up, old.nb_d0, j, i)
         kind = int(0)
-        if up_j != up_prev or d0_j != d0_prev or xi_j[0] != xi_prev[0] or xi_j[1] != xi_prev[1] \
-                or xi_j[2] != xi_prev[2]:
+        if prev_j.up != prev.up or prev_j.d0 != prev.d0 or prev_j.xi[0] != prev.xi[0] \
+                or prev_j.xi[1] != prev.xi[1] or prev_j.xi[2] != prev.xi[2]:
             kind = PAIR_UNSHARED
         pair = PairLoad()
         xj = floes.x[j]
@@ -470,7 +482,7 @@ def find_floe_pairs(i: int, floes: Floes, grid: wp.uint64, query_radius: float, 
                             wp.vec2d(xj[0], xj[1]), yaw_of(floes.q[j]), int(floes.n_sides[j]),
                             floes.radius[j])
         if pc.touching == 1:
-            pair = touching_pair(law, floes, i, j, pc, xi_prev, up_prev, d0_prev, dt)
+            pair = touching_pair(law, floes, i, j, pc, prev, dt)
         kind = kind + pair.contact + 4 * (pair.up + 1)
         if kind % 4 != 0:
             if n_pairs < PAIR_SLOTS:
@@ -533,12 +545,7 @@ def add_floe_contacts(load: Load, i: int, floes: Floes, grid: wp.uint64, query_r
             pair = unpacked(store.load[src, s_src], store.kind[src, s_src])
         if pair.contact == 1:
             load = add_pair(load, i, j, pair)
-            if slot < MAX_NEIGHBOURS:
-                new.nb_id[i, slot] = j
-                new.nb_xi[i, slot] = pair.xi
-                new.nb_up[i, slot] = pair.up
-                new.nb_d0[i, slot] = pair.d0
-                slot = slot + 1
+            slot = remember(new.nb_id, new.nb_xi, new.nb_up, new.nb_d0, i, slot, j, pair)
     for s in range(slot, MAX_NEIGHBOURS):
         new.nb_id[i, s] = -1
     return load

@@ -164,6 +164,26 @@ def vertex(c: wp.vec2d, cos_yaw: wp.float64, sin_yaw: wp.float64, n_sides: int,
     return wp.vec2d(c[0] + cos_yaw * p[0] - sin_yaw * p[1], c[1] + sin_yaw * p[0] + cos_yaw * p[1])
 
 
+@wp.struct
+class Polygon:
+    """A regular n-gon in the water plane: its centre (m), yaw, sides and circumradius (m)."""
+
+    c: wp.vec2d
+    yaw: wp.float64
+    n: int
+    r: wp.float64
+
+
+@wp.func
+def polygon(c: wp.vec2d, yaw: wp.float64, n_sides: int, radius: wp.float64) -> Polygon:
+    p = Polygon()
+    p.c = c
+    p.yaw = yaw
+    p.n = n_sides
+    p.r = radius
+    return p
+
+
 @wp.func
 def polygon_contact(ca: wp.vec2d, ya: wp.float64, na: int, ra: wp.float64,
                     cb: wp.vec2d, yb: wp.float64, nb: int, rb: wp.float64) -> PlanarContact:
@@ -177,53 +197,34 @@ def polygon_contact(ca: wp.vec2d, ya: wp.float64, na: int, ra: wp.float64,
     ref_is_a = int(1)
     if sep_b.best > sep_a.best + wp.float64(1.0e-12):
         ref_is_a = 0
-    # the reference face's polygon and normals, and the incident one's
-    rc = ca
-    ry = ya
-    rn = na
-    rr = ra
-    ref_cos = sep_a.cos_n
-    ref_sin = sep_a.sin_n
-    oc = cb
-    oy = yb
-    on = nb
-    orr = rb
-    other_cos = sep_b.cos_n
-    other_sin = sep_b.sin_n
-    k = sep_a.face
-    depth = -sep_a.best
+    # the reference face's polygon and its faces' normals, and the incident one's
+    ref = polygon(ca, ya, na, ra)
+    ref_sep = sep_a
+    inc = polygon(cb, yb, nb, rb)
+    inc_sep = sep_b
     if ref_is_a == 0:
-        rc = cb
-        ry = yb
-        rn = nb
-        rr = rb
-        ref_cos = sep_b.cos_n
-        ref_sin = sep_b.sin_n
-        oc = ca
-        oy = ya
-        on = na
-        orr = ra
-        other_cos = sep_a.cos_n
-        other_sin = sep_a.sin_n
-        k = sep_b.face
-        depth = -sep_b.best
-    nref = wp.vec2d(ref_cos[k], ref_sin[k])
-    cos_r = wp.cos(ry)
-    sin_r = wp.sin(ry)
-    r1 = vertex(rc, cos_r, sin_r, rn, rr, k)
-    r2 = vertex(rc, cos_r, sin_r, rn, rr, k + 1)
+        ref = polygon(cb, yb, nb, rb)
+        ref_sep = sep_b
+        inc = polygon(ca, ya, na, ra)
+        inc_sep = sep_a
+    k = ref_sep.face
+    nref = wp.vec2d(ref_sep.cos_n[k], ref_sep.sin_n[k])
+    cos_r = wp.cos(ref.yaw)
+    sin_r = wp.sin(ref.yaw)
+    r1 = vertex(ref.c, cos_r, sin_r, ref.n, ref.r, k)
+    r2 = vertex(ref.c, cos_r, sin_r, ref.n, ref.r, k + 1)
     # Incident edge: the face of the other polygon most opposed to the reference normal.
-    inc = int(0)
+    j_inc = int(0)
     most = wp.float64(1.0e30)
-    for j in range(on):
-        d = wp.dot(wp.vec2d(other_cos[j], other_sin[j]), nref)
+    for j in range(inc.n):
+        d = wp.dot(wp.vec2d(inc_sep.cos_n[j], inc_sep.sin_n[j]), nref)
         if d < most:
             most = d
-            inc = j
-    cos_o = wp.cos(oy)
-    sin_o = wp.sin(oy)
-    p1 = vertex(oc, cos_o, sin_o, on, orr, inc)
-    p2 = vertex(oc, cos_o, sin_o, on, orr, inc + 1)
+            j_inc = j
+    cos_o = wp.cos(inc.yaw)
+    sin_o = wp.sin(inc.yaw)
+    p1 = vertex(inc.c, cos_o, sin_o, inc.n, inc.r, j_inc)
+    p2 = vertex(inc.c, cos_o, sin_o, inc.n, inc.r, j_inc + 1)
     # Clip the incident edge to the reference face's extent along its tangent.
     t = wp.normalize(r2 - r1)
     lo = wp.dot(t, r1)
@@ -259,7 +260,7 @@ def polygon_contact(ca: wp.vec2d, ya: wp.float64, na: int, ra: wp.float64,
     else:
         c.count = 1
         c.point = p1 + nref * (wp.max(s1_in, wp.float64(0.0)) * wp.float64(0.5))
-        c.depth = wp.max(s1_in, depth)
+        c.depth = wp.max(s1_in, -ref_sep.best)
     if ref_is_a == 1:
         c.normal = nref
     else:
