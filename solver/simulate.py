@@ -241,15 +241,19 @@ def _ice_interval(run: CoupledRun, st: ShipState, k: int, rudder_deg: float):
            st.heave_rate + st.pitch_rate * ship.x_flotation_m)
     omega = rot @ np.array([0.0, st.pitch_rate, 0.0]) + np.array([0.0, 0.0, st.r])
     dem.bodies.set_mesh_pose(pos, quat, vel, omega)
-    if flow is not None and k % run.flow_every == 0:
-        loads = ship.loads(st, rudder_deg, ship.rps if man.propelled else 0.0)
-        flow.update(pos, st.heading, st.u, st.v, st.r,
-                    loads["thrust"] if man.propelled else 0.0, loads["advance_speed"])
-    if (run.freeze_behind_m is not None or run.freeze_beyond_m is not None) and k % run.flow_every == 0:
+    freezes = run.freeze_behind_m is not None or run.freeze_beyond_m is not None
+    if freezes and k % run.flow_every == 0:
         # the far wake (along the course) or the far field (from the hull's waterline
         # rectangle): held still, and let go when the hull comes back
         dem.stepper.freeze_far_field((st.x0, st.y0), st.heading, 0.5 * ship.lpp_m,
                                      0.5 * ship.mmg.beam_m, run.freeze_behind_m, run.freeze_beyond_m)
+    if flow is not None and k % run.flow_every == 0:
+        # after the freeze, on its cadence: the floes frozen now stay so until the next
+        # update, and their water is not read (the flow skips them; let go, they get it)
+        loads = ship.loads(st, rudder_deg, ship.rps if man.propelled else 0.0)
+        flow.update(pos, st.heading, st.u, st.v, st.r,
+                    loads["thrust"] if man.propelled else 0.0, loads["advance_speed"],
+                    dem.state.frozen if freezes else None)
     n_sub = dem.stepper.steps_per_interval
     dem.stepper.run(n_sub, graph_steps=n_sub)
     load = dem.bodies.take_mesh_load(dem.state.steps)

@@ -33,14 +33,22 @@ def sleep(
     if frozen[i] == 1:     # held for good (Stepper.freeze): nothing wakes it
         awake[i] = 0
         return
+    # the floe's own state first: one that moves, is loaded or touches is awake whatever
+    # stirs it, and needs no look at its surroundings (most awake floes, in a pile)
     xi = floes.x[i]
     ri = floes.radius[i]
-    stirred = int(0)
+    still = wp.length(floes.v[i]) + wp.length(floes.w[i]) * ri < rest_speed
+    weight = floes.mass[i] * g
+    balanced = wp.length(loads.force[i]) < rest_force * weight and \
+        wp.length(loads.torque[i]) < rest_force * weight * ri
+    awake[i] = 1
+    if not still or not balanced or loads.n_contacts[i] > 0:
+        return
     if wp.length(water_velocity[i]) > rest_speed:
-        stirred = 1
+        return
     # only a moving wall can reach a floe at rest (a floe that moves is awake anyway)
     if body_within(xi, ri + floes.thickness[i] + margin, bodies, 1, bodies.has_mesh) == 1:
-        stirred = 1
+        return
     query = wp.hash_grid_query(grid, wp.vec3(float(xi[0]), float(xi[1]), float(xi[2])), reach,
                                floes.field[i])
     j = int(0)
@@ -49,17 +57,10 @@ def sleep(
             moving = (wp.length(floes.v[j]) + wp.length(floes.w[j]) * floes.radius[j] >= rest_speed
                       or loads.n_contacts[j] > 0)
             if moving and wp.length(floes.x[j] - xi) < ri + floes.radius[j] + margin:
-                stirred = 1
-    still = wp.length(floes.v[i]) + wp.length(floes.w[i]) * ri < rest_speed
-    weight = floes.mass[i] * g
-    balanced = wp.length(loads.force[i]) < rest_force * weight and \
-        wp.length(loads.torque[i]) < rest_force * weight * ri
-    if stirred == 0 and still and balanced and loads.n_contacts[i] == 0:
-        awake[i] = 0
-        floes.v[i] = wp.vec3d(F0, F0, F0)
-        floes.w[i] = wp.vec3d(F0, F0, F0)
-    else:
-        awake[i] = 1
+                return         # stirred
+    awake[i] = 0
+    floes.v[i] = wp.vec3d(F0, F0, F0)
+    floes.w[i] = wp.vec3d(F0, F0, F0)
 
 
 def check_sleep(device, dim: int, floes: Floes, loads: Loads, water_velocity: wp.array,
@@ -90,30 +91,31 @@ def classify(
     if awake[i] == 0:
         fine[i] = 1
         return
+    # the first reason found settles it (the cheapest looked at first)
+    fine[i] = 1
+    if loads.n_contacts[i] > 0:
+        return
     xi = floes.x[i]
     ri = floes.radius[i]
-    near = int(0)
-    if loads.n_contacts[i] > 0:
-        near = 1
     hi = floes.thickness[i]
     if body_within(xi, ri + hi + margin, bodies, 0, 0) == 1:
-        near = 1
-    if bodies.has_mesh == 1 and near == 0:
+        return
+    if bodies.has_mesh == 1:
         # near the hull's surface, not just inside its bounding box (as in floe_forces)
         c_mesh = wp.quat_rotate_inv(bodies.mesh_orientation[0], xi - bodies.mesh_motion[0])
-        near = floe_near_mesh(bodies, c_mesh, ri, hi, margin)
-    if near == 0:
-        query = wp.hash_grid_query(grid, wp.vec3(float(xi[0]), float(xi[1]), float(xi[2])), reach,
-                                   floes.field[i])
-        j = int(0)
-        while wp.hash_grid_query_next(query, j):
-            if j != i:
-                dx = floes.x[j][0] - xi[0]
-                dy = floes.x[j][1] - xi[1]
-                gap = ri + floes.radius[j] + margin
-                if dx * dx + dy * dy < gap * gap:
-                    near = 1
-    fine[i] = near
+        if floe_near_mesh(bodies, c_mesh, ri, hi, margin) == 1:
+            return
+    query = wp.hash_grid_query(grid, wp.vec3(float(xi[0]), float(xi[1]), float(xi[2])), reach,
+                               floes.field[i])
+    j = int(0)
+    while wp.hash_grid_query_next(query, j):
+        if j != i:
+            dx = floes.x[j][0] - xi[0]
+            dy = floes.x[j][1] - xi[1]
+            gap = ri + floes.radius[j] + margin
+            if dx * dx + dy * dy < gap * gap:
+                return
+    fine[i] = 0
 
 
 def classify_rates(device, dim: int, floes: Floes, loads: Loads, grid: wp.HashGrid, reach: float,

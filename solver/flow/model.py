@@ -26,8 +26,12 @@ wp.set_module_options(KERNEL_OPTIONS)
 def floe_flow(x: wp.array(dtype=wp.vec3d), tree: TreeArrays,
               ship_x: wp.vec3d, heading: wp.float64, cutoff: wp.float64,
               prop_at: wp.vec3d, dv: wp.float64, radius: wp.float64, r_inf: wp.float64,
-              spreading: wp.float64, water_velocity: wp.array(dtype=wp.vec3d)):
+              spreading: wp.float64, frozen: wp.array(dtype=wp.int32),
+              water_velocity: wp.array(dtype=wp.vec3d)):
+    """Each floe's water velocity (m/s, earth frame); a floe `frozen` (1) keeps its old one."""
     i = wp.tid()
+    if frozen[i] == 1:
+        return
     zero = wp.float64(0.0)
     rel = x[i] - ship_x
     c = wp.cos(heading)
@@ -71,6 +75,7 @@ class FlowModel:
         self.radius = propeller_radius_m
         self.rho = rho
         self.cutoff = 1.5 * lpp_m
+        self._none_frozen = None
         self.surface = None
         if free_surface:
             if self.tree is None:
@@ -79,9 +84,17 @@ class FlowModel:
                                         g_m_s2)
 
     def update(self, position, heading: float, u: float, v: float, r: float,
-               thrust_n: float, advance_speed_m_s: float) -> None:
+               thrust_n: float, advance_speed_m_s: float, frozen=None) -> None:
+        """The water at the floes for the ship's pose and motion. `frozen` (int32 device array,
+        1: skip): floes whose water is not read before the next update (held still by the
+        far-field freeze until then: the owner freezes them on the same cadence, before
+        this); their old values stay. None: every floe."""
         if self.floes.n == 0:
             return
+        if frozen is None:
+            if self._none_frozen is None or self._none_frozen.shape[0] != self.floes.n:
+                self._none_frozen = wp.zeros(self.floes.n, dtype=wp.int32, device=self.floes.device)
+            frozen = self._none_frozen
         if self.tree is not None:
             set_strengths(self.arrays, self.tree, self.panels.strengths(u, v, r))
         dv, r_inf = (far_wake(thrust_n, advance_speed_m_s, self.radius, self.rho)
@@ -90,7 +103,7 @@ class FlowModel:
             self.floes.x, self.arrays,
             wp.vec3d(*map(float, position)), wp.float64(heading), wp.float64(self.cutoff),
             wp.vec3d(*map(float, self.prop_at)), wp.float64(dv), wp.float64(self.radius),
-            wp.float64(r_inf), wp.float64(self.cfg["jet_spreading_rate"]),
+            wp.float64(r_inf), wp.float64(self.cfg["jet_spreading_rate"]), frozen,
             self.floes.water_velocity])
         if self.surface is not None:
-            self.surface.update(position, heading, u, v, r)
+            self.surface.update(position, heading, u, v, r, frozen)

@@ -97,12 +97,14 @@ def inside_waterline(x: wp.float64, y: wp.float64, half_breadth: wp.array(dtype=
 def floe_surface(x: wp.array(dtype=wp.vec3d), radius: wp.array(dtype=wp.float64), tree: TreeArrays,
                  half_breadth: wp.array(dtype=wp.float64), wl_x0: wp.float64, wl_dx: wp.float64,
                  ship_x: wp.vec3d, heading: wp.float64, cutoff: wp.float64, u: wp.float64,
-                 v: wp.float64, r: wp.float64, g: wp.float64,
+                 v: wp.float64, r: wp.float64, g: wp.float64, frozen: wp.array(dtype=wp.int32),
                  water_surface: wp.array(dtype=wp.vec3d)):
     """Each floe's surface plane: (zeta m, d zeta / dx, d zeta / dy), earth frame; flat for a
     floe whose centre is inside the hull's waterline (under the hull), and one-sided where
-    a point of the stencil is inside it."""
+    a point of the stencil is inside it. A floe `frozen` (1) keeps its old plane."""
     i = wp.tid()
+    if frozen[i] == 1:
+        return
     zero = wp.float64(0.0)
     rel = x[i] - ship_x
     c = wp.cos(heading)
@@ -168,11 +170,13 @@ class SurfaceModel:
         self.cutoff = cutoff_m
         self.g = GRAVITY_M_S2 if g_m_s2 is None else g_m_s2
 
-    def update(self, position, heading: float, u: float, v: float, r: float) -> None:
+    def update(self, position, heading: float, u: float, v: float, r: float, frozen) -> None:
+        """The floes' surface planes for the ship's pose and motion, but for the `frozen`
+        ones (int32 device array, 1: skip; see FlowModel.update)."""
         if self.floes.n == 0:
             return
         f64 = wp.float64
         wp.launch(floe_surface, dim=self.floes.n, device=self.floes.device, inputs=[
             self.floes.x, self.radius, self.tree, self.half_breadth, f64(self.wl_x0), f64(self.wl_dx),
             wp.vec3d(*map(float, position)), f64(heading),
-            f64(self.cutoff), f64(u), f64(v), f64(r), f64(self.g), self.floes.water_surface])
+            f64(self.cutoff), f64(u), f64(v), f64(r), f64(self.g), frozen, self.floes.water_surface])

@@ -143,3 +143,27 @@ def test_surface_at_the_floes_matches_the_direct_sum_on_the_hull():
     head = (u * u + v * v) / (2.0 * G)
     assert np.abs(got[:, 0] - zeta(body)).max() < 0.01 * head
     assert np.abs(got[:, 1:] - slope @ rot[:2, :2].T).max() < 0.005
+
+
+def test_frozen_floes_keep_their_water_and_the_others_get_the_same():
+    """FlowModel.update with `frozen` (the far-field freeze's, simulate): a frozen floe's
+    water velocity and surface plane are left as they were, every other floe's is bit for
+    bit what the update without it gives."""
+    rng = np.random.default_rng(7)
+    pts = np.column_stack([rng.uniform(1.2, 4.0, 40), rng.uniform(-2.0, 2.0, 40), np.zeros(40)])
+    mask = np.zeros(40, np.int32)
+    mask[::3] = 1
+    floes, flow = sphere_flow(pts, 0.05)
+    flow.update((0.0, 0.0, 0.0), 0.0, 1.0, 0.2, 0.1, 0.0, 1.0)
+    every_velocity, every_surface = floes.water_velocity.numpy(), floes.water_surface.numpy()
+    assert np.all(np.abs(every_velocity[mask == 1]).max(axis=1) > 0)
+    assert np.all(np.abs(every_surface[mask == 1]).max(axis=1) > 0)
+    stale = np.full((40, 3), 123.0)
+    floes.water_velocity.assign(stale)
+    floes.water_surface.assign(stale)
+    flow.update((0.0, 0.0, 0.0), 0.0, 1.0, 0.2, 0.1, 0.0, 1.0,
+                frozen=wp.array(mask, dtype=wp.int32, device="cpu"))
+    for got, every in ((floes.water_velocity.numpy(), every_velocity),
+                       (floes.water_surface.numpy(), every_surface)):
+        assert np.array_equal(got[mask == 1], stale[mask == 1])
+        assert np.array_equal(got[mask == 0], every[mask == 0])
