@@ -54,6 +54,11 @@ class Bodies:
     wrench (`mesh_wrench_sum`: force, torque about its origin), its force by hull zone
     (`zone_force`: bow, midship and stern, port and starboard, split at +-zone_x_m of its
     local x) and its contact count are summed over steps until `take_mesh_load`.
+
+    Where the model batches several ice fields (`FloeModel.field`), each field has the mesh
+    at its own pose (`set_mesh_poses`) and its own reactions: field f's body b sums at
+    f * (bodies) + b of `body_force` and `body_torque`, and `take_mesh_loads` gives each
+    field's mesh load. The walls stand in every field alike.
     `mesh_moving`: each step moves the mesh on with its velocity (its owner sets the pose
     and velocity every coupling interval); False: it stays where it was put. `revision`
     counts the changes that allocate new body arrays (a captured graph holds the arrays of
@@ -64,6 +69,7 @@ class Bodies:
     def __init__(self, model, mesh_moving: bool = False, zone_x_m: float = 0.0):
         self.device = d = model.device
         self.model = model
+        self.n_fields = nf = model.n_fields
         self.mesh_moving = mesh_moving
         self.zone_x_m = zone_x_m
         self.revision = 0
@@ -73,8 +79,8 @@ class Bodies:
         self.mesh_triangles = None         # held while the wp.Mesh uses them
         # position, velocity, angular velocity; orientation (x, y, z, w): device arrays, so
         # a captured graph sees the pose the coupled ship model writes between launches
-        self.mesh_motion = wp.zeros(3, dtype=wp.vec3d, device=d)
-        self.mesh_orientation = wp.array([[0.0, 0.0, 0.0, 1.0]], dtype=wp.quatd, device=d)
+        self.mesh_motion = wp.zeros(3 * nf, dtype=wp.vec3d, device=d)     # per field
+        self.mesh_orientation = wp.array([[0.0, 0.0, 0.0, 1.0]] * nf, dtype=wp.quatd, device=d)
         self.mesh_box = wp.zeros(2, dtype=wp.vec3d, device=d)  # body-frame bounding box
         self.feature_grid = wp.HashGrid(16, 16, 16, device=d)
         self.feature_points = wp.zeros(1, dtype=wp.vec3, device=d)
@@ -84,9 +90,9 @@ class Bodies:
         self.edge_grid = wp.HashGrid(16, 16, 16, device=d)
         self.edges = self._edge_arrays(np.zeros((0, 3)), np.zeros((0, 3)), np.zeros((0, 3)),
                                        np.zeros((0, 3)))
-        self.zone_force = wp.zeros(6, dtype=wp.vec3d, device=d)
-        self.mesh_contacts = wp.zeros(1, dtype=wp.int32, device=d)
-        self.mesh_wrench_sum = wp.zeros(2, dtype=wp.vec3d, device=d)
+        self.zone_force = wp.zeros(6 * nf, dtype=wp.vec3d, device=d)
+        self.mesh_contacts = wp.zeros(nf, dtype=wp.int32, device=d)
+        self.mesh_wrench_sum = wp.zeros(2 * nf, dtype=wp.vec3d, device=d)
         self.load_from_step = 0            # the step count of the last take_mesh_load
         self.plane_point, self.plane_normal, self.plane_velocity = self._plane_arrays()
         self.body_force, self.body_torque = self._body_wrench_arrays()
@@ -127,10 +133,10 @@ class Bodies:
                 wp.array(vel, dtype=wp.vec3d, device=d))
 
     def _body_wrench_arrays(self) -> tuple[wp.array, wp.array]:
-        """Zeroed reactions (force, torque) of every body."""
-        n_bodies = len(self.planes) + (1 if self.mesh is not None else 0)
-        return (wp.zeros(max(n_bodies, 1), dtype=wp.vec3d, device=self.device),
-                wp.zeros(max(n_bodies, 1), dtype=wp.vec3d, device=self.device))
+        """Zeroed reactions (force, torque) of every body in every field."""
+        n = self.n_fields * (len(self.planes) + (1 if self.mesh is not None else 0))
+        return (wp.zeros(max(n, 1), dtype=wp.vec3d, device=self.device),
+                wp.zeros(max(n, 1), dtype=wp.vec3d, device=self.device))
 
     def _kernel_views(self) -> tuple[BodyArrays, Reactions]:
         """The bodies and their reaction sums as the kernels take them."""
@@ -196,22 +202,44 @@ class Bodies:
         return self.mesh_body_id
 
     def set_mesh_pose(self, position, quat_xyzw, velocity=(0.0, 0.0, 0.0), omega=(0.0, 0.0, 0.0)):
-        """Pose and motion of the mesh body (world frame, m, m/s, rad/s); the DEM does not
-        move it: its owner (the ship model) sets it every step."""
-        self.mesh_motion.assign(np.array([position, velocity, omega], float))
-        self.mesh_orientation.assign(np.asarray([quat_xyzw], float))
+        """Pose and motion of the mesh body (world frame, m, m/s, rad/s), the same in every
+        field; the DEM does not move it: its owner (the ship model) sets it every step."""
+        self.set_mesh_poses([position], [quat_xyzw], [velocity], [omega])
 
-    def take_mesh_load(self, steps: int) -> dict:
-        """The mesh body's load averaged over the steps since the last call, `steps` being
-        the state's step count now (world frame: force N, torque N m about the mesh origin,
-        zone forces (6, 3) N, contacts per step), and the sums cleared."""
+    def set_mesh_poses(self, positions, quats_xyzw, velocities, omegas):
+        """Each field's mesh pose and motion, one row a field (as `set_mesh_pose`; one row:
+        every field's)."""
+        motion = np.stack([np.asarray(a, float).reshape(-1, 3) for a in (positions, velocities, omegas)], 1)
+        quats = np.asarray(quats_xyzw, float).reshape(-1, 4)
+        if len(motion) == 1:
+            motion, quats = np.repeat(motion, self.n_fields, 0), np.repeat(quats, self.n_fields, 0)
+        if len(motion) != self.n_fields or len(quats) != self.n_fields:
+            raise ValueError(f"mesh poses: one per field ({self.n_fields}) or one for all")
+        self.mesh_motion.assign(motion.reshape(-1, 3))
+        self.mesh_orientation.assign(quats)
+
+    def take_mesh_loads(self, steps: int) -> dict:
+        """Each field's mesh load averaged over the steps since the last call, `steps` being
+        the state's step count now (world frame, one row a field: force (F, 3) N, torque
+        (F, 3) N m about the mesh origin, zone forces (F, 6, 3) N, contacts per step (F,)),
+        and the sums cleared."""
         since = steps - self.load_from_step
         n = max(since, 1)
-        wrench = self.mesh_wrench_sum.numpy() / n
-        out = {"force": wrench[0], "torque": wrench[1], "zone_force": self.zone_force.numpy() / n,
-               "contacts": float(self.mesh_contacts.numpy()[0]) / n, "steps": since}
+        wrench = self.mesh_wrench_sum.numpy().reshape(self.n_fields, 2, 3) / n
+        out = {"force": wrench[:, 0], "torque": wrench[:, 1],
+               "zone_force": self.zone_force.numpy().reshape(self.n_fields, 6, 3) / n,
+               "contacts": self.mesh_contacts.numpy().astype(float) / n, "steps": since}
         self.mesh_wrench_sum.zero_()
         self.zone_force.zero_()
         self.mesh_contacts.zero_()
         self.load_from_step = steps
         return out
+
+    def take_mesh_load(self, steps: int) -> dict:
+        """`take_mesh_loads` of a model of one field: its rows (force (3,), zone forces (6,
+        3), contacts a float)."""
+        if self.n_fields != 1:
+            raise ValueError(f"take_mesh_load: the model has {self.n_fields} fields (take_mesh_loads)")
+        loads = self.take_mesh_loads(steps)
+        return {k: (v if k == "steps" else v[0].item() if k == "contacts" else v[0])
+                for k, v in loads.items()}

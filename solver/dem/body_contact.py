@@ -1,5 +1,7 @@
 """Floes against rigid bodies: walls (half-spaces) and one triangle mesh (the hull), whose
-reactions are summed by hull zone.
+reactions are summed by hull zone. Where the DEM batches several ice fields, each field has
+the mesh at its own pose and its own reactions (the walls stand where they are in every
+field): a field meets the bodies as it would alone.
 
 A floe meets a body at its outline points, the vertices (or ring points) of its top and
 bottom faces, each at its deepest penetration into any body; and, where the mesh is near,
@@ -19,7 +21,8 @@ from .geometry import face_points, local_outline_point
 
 @wp.struct
 class Bodies:
-    """The walls (bodies 0 .. n_planes - 1) and at most one mesh (body n_planes)."""
+    """The walls (bodies 0 .. n_planes - 1) and at most one mesh (body n_planes), in each of
+    the DEM's ice fields (the mesh at its own pose in each)."""
 
     n_planes: int
     plane_point: wp.array(dtype=wp.vec3d)     # a point of each wall, m
@@ -27,8 +30,9 @@ class Bodies:
     plane_velocity: wp.array(dtype=wp.vec3d)  # m/s
     has_mesh: int
     mesh: wp.uint64                           # the wp.Mesh, in its body frame (m)
-    # position (m), velocity (m/s), angular velocity (rad/s), world frame; orientation (x, y,
-    # z, w): device arrays, so a captured graph sees the pose written between launches
+    # per field f: position (m), velocity (m/s), angular velocity (rad/s), world frame, at
+    # 3 f .. 3 f + 2; orientation (x, y, z, w) at f: device arrays, so a captured graph sees
+    # the pose written between launches
     mesh_motion: wp.array(dtype=wp.vec3d)
     mesh_orientation: wp.array(dtype=wp.quatd)
     mesh_box: wp.array(dtype=wp.vec3d)        # its bounding box (low, high corner), body frame, m
@@ -61,11 +65,11 @@ class Reactions:
     """The floes' loads on the bodies, summed over a step (the mesh's zones and contacts over
     the steps until their owner clears them)."""
 
-    body_force: wp.array(dtype=wp.vec3d)      # on each body, N
+    body_force: wp.array(dtype=wp.vec3d)      # on each body of each field (`reaction_slot`), N
     body_torque: wp.array(dtype=wp.vec3d)     # about its point (a wall's, the mesh's origin), N m
     zone_x: wp.float64                        # the zones split the mesh's local x at +-zone_x, m
-    zone_force: wp.array(dtype=wp.vec3d)      # on the mesh by hull zone (see `hull_zone`), N
-    mesh_contacts: wp.array(dtype=wp.int32)
+    zone_force: wp.array(dtype=wp.vec3d)      # on the mesh by field and hull zone (6 f + zone), N
+    mesh_contacts: wp.array(dtype=wp.int32)   # by field
 
 
 @wp.func
@@ -76,16 +80,23 @@ def in_box(p: wp.vec3d, lo: wp.vec3d, hi: wp.vec3d, pad: wp.float64) -> bool:
 
 
 @wp.func
-def body_within(xi: wp.vec3d, pad: wp.float64, bodies: Bodies, moving_only: int, with_mesh: int) -> int:
+def reaction_slot(bodies: Bodies, field: int, body: int) -> int:
+    """Where a field's body sums its reaction: the fields' bodies one after another."""
+    return field * (bodies.n_planes + bodies.has_mesh) + body
+
+
+@wp.func
+def body_within(xi: wp.vec3d, pad: wp.float64, bodies: Bodies, moving_only: int, with_mesh: int,
+                field: int) -> int:
     """1 where a wall (only a moving one, with `moving_only`) or, `with_mesh`, the mesh's
-    bounding box comes within `pad` of the point xi."""
+    bounding box (at its pose in `field`) comes within `pad` of the point xi."""
     near = int(0)
     for b in range(bodies.n_planes):
         if moving_only == 0 or wp.length(bodies.plane_velocity[b]) > F0:
             if -wp.dot(xi - bodies.plane_point[b], bodies.plane_normal[b]) > -pad:
                 near = 1
     if with_mesh == 1:
-        c_mesh = wp.quat_rotate_inv(bodies.mesh_orientation[0], xi - bodies.mesh_motion[0])
+        c_mesh = wp.quat_rotate_inv(bodies.mesh_orientation[field], xi - bodies.mesh_motion[3 * field])
         if in_box(c_mesh, bodies.mesh_box[0], bodies.mesh_box[1], pad):
             near = 1
     return near
@@ -160,16 +171,18 @@ def add_body_contact(load: Load, floe: Floe, body: int, p: wp.vec3d, depth: wp.f
     load.loss_body = load.loss_body + wp.dot(sp.loss, v_body)
     load.max_depth = wp.max(load.max_depth, depth)
     load.n_contacts = load.n_contacts + 1
-    mesh_x = bodies.mesh_motion[0]
+    f = floe.field
+    mesh_x = bodies.mesh_motion[3 * f]
     body_at = mesh_x
     if body < bodies.n_planes:
         body_at = bodies.plane_point[body]
-    wp.atomic_add(reactions.body_force, body, -sp.force)
-    wp.atomic_add(reactions.body_torque, body, wp.cross(p - body_at, -sp.force))
+    slot = reaction_slot(bodies, f, body)
+    wp.atomic_add(reactions.body_force, slot, -sp.force)
+    wp.atomic_add(reactions.body_torque, slot, wp.cross(p - body_at, -sp.force))
     if body == bodies.n_planes:
-        pz = wp.quat_rotate_inv(bodies.mesh_orientation[0], p - mesh_x)
-        wp.atomic_add(reactions.zone_force, hull_zone(pz[0], pz[1], reactions.zone_x), -sp.force)
-        wp.atomic_add(reactions.mesh_contacts, 0, 1)
+        pz = wp.quat_rotate_inv(bodies.mesh_orientation[f], p - mesh_x)
+        wp.atomic_add(reactions.zone_force, 6 * f + hull_zone(pz[0], pz[1], reactions.zone_x), -sp.force)
+        wp.atomic_add(reactions.mesh_contacts, f, 1)
     return load, sp.xi
 
 
@@ -185,8 +198,10 @@ class Penetration:
 
 
 @wp.func
-def deepest_penetration(p: wp.vec3d, bodies: Bodies, mesh_near: int, search: wp.float64) -> Penetration:
-    """The walls' and, where `mesh_near`, the mesh's (within `search` of p, m) deepest hold of p."""
+def deepest_penetration(p: wp.vec3d, bodies: Bodies, mesh_near: int, search: wp.float64,
+                        field: int) -> Penetration:
+    """The walls' and, where `mesh_near`, the mesh's (at its pose in `field`; within `search`
+    of p, m) deepest hold of p."""
     r = Penetration()
     r.depth = F0
     r.body = int(-1)
@@ -200,8 +215,8 @@ def deepest_penetration(p: wp.vec3d, bodies: Bodies, mesh_near: int, search: wp.
             r.normal = bodies.plane_normal[b]
             r.v_body = bodies.plane_velocity[b]
     if mesh_near == 1:
-        mesh_x = bodies.mesh_motion[0]
-        mesh_q = bodies.mesh_orientation[0]
+        mesh_x = bodies.mesh_motion[3 * field]
+        mesh_q = bodies.mesh_orientation[field]
         pl = wp.quat_rotate_inv(mesh_q, p - mesh_x)
         # only a point inside the mesh's bounding box can be inside the mesh
         if in_box(pl, bodies.mesh_box[0], bodies.mesh_box[1], F0):
@@ -215,7 +230,8 @@ def deepest_penetration(p: wp.vec3d, bodies: Bodies, mesh_near: int, search: wp.
                     r.depth = d
                     r.body = bodies.n_planes
                     r.normal = wp.quat_rotate(mesh_q, (cl64 - pl) / d)
-                    r.v_body = bodies.mesh_motion[1] + wp.cross(bodies.mesh_motion[2], p - mesh_x)
+                    r.v_body = bodies.mesh_motion[3 * field + 1] + wp.cross(bodies.mesh_motion[3 * field + 2],
+                                                                            p - mesh_x)
     return r
 
 
@@ -246,7 +262,7 @@ def add_outline_contacts(load: Load, i: int, floe: Floe, bodies: Bodies, mesh_ne
         if k >= n_face:
             zk = HALF * hi
         p = floe.x + wp.quat_rotate(floe.q, wp.vec3d(lp[0], lp[1], zk))
-        pen = deepest_penetration(p, bodies, mesh_near, wp.float64(2.0) * ri + hi)
+        pen = deepest_penetration(p, bodies, mesh_near, wp.float64(2.0) * ri + hi, floe.field)
         if pen.body >= 0:
             xi_prev = wp.vec3d(F0, F0, F0)
             if old.bs_body[i, k] == pen.body:
@@ -302,8 +318,9 @@ def add_feature_contact(load: Load, i: int, floe: Floe, c_mesh: wp.vec3d, bodies
     prism (c_mesh: the floe's centre in the mesh frame) is one contact point, pushed out
     through the prism's nearest face. A feature point inside the floe lies within r + h of
     its centre."""
-    mesh_x = bodies.mesh_motion[0]
-    mesh_q = bodies.mesh_orientation[0]
+    f = floe.field
+    mesh_x = bodies.mesh_motion[3 * f]
+    mesh_q = bodies.mesh_orientation[f]
     fq = wp.hash_grid_query(bodies.feature_grid, wp.vec3(float(c_mesh[0]), float(c_mesh[1]),
                                                          float(c_mesh[2])),
                             float(floe.radius + floe.thickness))
@@ -324,7 +341,7 @@ def add_feature_contact(load: Load, i: int, floe: Floe, c_mesh: wp.vec3d, bodies
     # Used only where it is deeper than every outline point's contact, so one overlap is
     # never counted twice.
     if deepest > load.max_depth:
-        vb = bodies.mesh_motion[1] + wp.cross(bodies.mesh_motion[2], deep_p - mesh_x)
+        vb = bodies.mesh_motion[3 * f + 1] + wp.cross(bodies.mesh_motion[3 * f + 2], deep_p - mesh_x)
         # the floe is pushed against the face normal (n from body to floe is -deep_n)
         load, xi = add_body_contact(load, floe, bodies.n_planes, deep_p, deepest, -deep_n, vb,
                                     old.ft_xi[i], law, dt, bodies, reactions, floe.mass)
@@ -339,15 +356,16 @@ def add_edge_contact(load: Load, i: int, floe: Floe, c_mesh: wp.vec3d, bodies: B
     """The floe's deepest edge crossing a sharp mesh edge (see edge_contact), used where it is
     deeper than every outline point's contact (as the feature point is), so one overlap is
     never counted twice; its spring kept while the same floe edge touches."""
-    mesh_x = bodies.mesh_motion[0]
+    f = floe.field
+    mesh_x = bodies.mesh_motion[3 * f]
     touch = deepest_edge_touch(floe.x, floe.q, floe.n_sides, floe.radius, floe.thickness, c_mesh,
-                               mesh_x, bodies.mesh_orientation[0], bodies.edge_grid, bodies.edge_a,
+                               mesh_x, bodies.mesh_orientation[f], bodies.edge_grid, bodies.edge_a,
                                bodies.edge_b, bodies.edge_n1, bodies.edge_n2, bodies.edge_half_length)
     if touch.edge >= 0 and touch.depth > load.max_depth:
         xi_prev = wp.vec3d(F0, F0, F0)
         if old.ed_edge[i] == touch.edge:
             xi_prev = old.ed_xi[i]
-        vb = bodies.mesh_motion[1] + wp.cross(bodies.mesh_motion[2], touch.point - mesh_x)
+        vb = bodies.mesh_motion[3 * f + 1] + wp.cross(bodies.mesh_motion[3 * f + 2], touch.point - mesh_x)
         load, xi = add_body_contact(load, floe, bodies.n_planes, touch.point, touch.depth,
                                     touch.normal, vb, xi_prev, law, dt, bodies, reactions, floe.mass)
         new.ed_edge[i] = touch.edge
@@ -362,7 +380,8 @@ def add_body_contacts(load: Load, i: int, floe: Floe, bodies: Bodies, law: Conta
     """Floe i against the walls and the mesh: at its outline points, then (where the mesh has
     edges) its edges against the mesh's sharp edges, then at the mesh's feature points; its
     springs from `old`, into `new`."""
-    c_mesh = wp.quat_rotate_inv(bodies.mesh_orientation[0], floe.x - bodies.mesh_motion[0])
+    c_mesh = wp.quat_rotate_inv(bodies.mesh_orientation[floe.field],
+                                floe.x - bodies.mesh_motion[3 * floe.field])
     # one query at the centre spares the 2 n_face point queries where the floe is off the hull
     mesh_near = int(0)
     if bodies.has_mesh == 1:

@@ -47,7 +47,7 @@ def sleep(
     if wp.length(water_velocity[i]) > rest_speed:
         return
     # only a moving wall can reach a floe at rest (a floe that moves is awake anyway)
-    if body_within(xi, ri + floes.thickness[i] + margin, bodies, 1, bodies.has_mesh) == 1:
+    if body_within(xi, ri + floes.thickness[i] + margin, bodies, 1, bodies.has_mesh, floes.field[i]) == 1:
         return
     query = wp.hash_grid_query(grid, wp.vec3(float(xi[0]), float(xi[1]), float(xi[2])), reach,
                                floes.field[i])
@@ -98,11 +98,12 @@ def classify(
     xi = floes.x[i]
     ri = floes.radius[i]
     hi = floes.thickness[i]
-    if body_within(xi, ri + hi + margin, bodies, 0, 0) == 1:
+    if body_within(xi, ri + hi + margin, bodies, 0, 0, 0) == 1:     # walls alone: any field
         return
     if bodies.has_mesh == 1:
         # near the hull's surface, not just inside its bounding box (as in floe_forces)
-        c_mesh = wp.quat_rotate_inv(bodies.mesh_orientation[0], xi - bodies.mesh_motion[0])
+        f = floes.field[i]
+        c_mesh = wp.quat_rotate_inv(bodies.mesh_orientation[f], xi - bodies.mesh_motion[3 * f])
         if floe_near_mesh(bodies, c_mesh, ri, hi, margin) == 1:
             return
     query = wp.hash_grid_query(grid, wp.vec3(float(xi[0]), float(xi[1]), float(xi[2])), reach,

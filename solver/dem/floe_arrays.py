@@ -43,6 +43,7 @@ class Floe:
     radius: wp.float64
     thickness: wp.float64
     area: wp.float64
+    field: int
 
 
 @wp.func
@@ -57,6 +58,7 @@ def floe_at(floes: Floes, i: int) -> Floe:
     f.radius = floes.radius[i]
     f.thickness = floes.thickness[i]
     f.area = floes.area[i]
+    f.field = floes.field[i]
     return f
 
 

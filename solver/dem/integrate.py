@@ -3,7 +3,7 @@ frame) and the mesh body's pose, in float64."""
 
 import warp as wp
 
-from .body_contact import Bodies, Reactions
+from .body_contact import Bodies, Reactions, reaction_slot
 from .constants import F0, HALF, KERNEL_OPTIONS
 from .floe_arrays import Floes, Loads, Selection, selected_floe, skipped
 
@@ -82,23 +82,25 @@ def integrate_floes(device, dim: int, floes: Floes, x32: wp.array, fixed: wp.arr
 @wp.kernel
 def advance_mesh(bodies: Bodies, reactions: Reactions, wrench_sum: wp.array(dtype=wp.vec3d),
                  dt: wp.float64):
-    """Move the mesh body on with its velocity over one step (the ship's owner sets the
-    velocity every coupling interval) and add the step's load to the running sums."""
-    body = bodies.n_planes
-    wrench_sum[0] = wrench_sum[0] + reactions.body_force[body]
-    wrench_sum[1] = wrench_sum[1] + reactions.body_torque[body]
+    """Move field f's mesh (one thread a field) on with its velocity over one step (the ship's
+    owner sets the velocity every coupling interval) and add the step's load to its sums."""
+    f = wp.tid()
+    slot = reaction_slot(bodies, f, bodies.n_planes)
+    wrench_sum[2 * f] = wrench_sum[2 * f] + reactions.body_force[slot]
+    wrench_sum[2 * f + 1] = wrench_sum[2 * f + 1] + reactions.body_torque[slot]
     mesh_motion = bodies.mesh_motion
-    mesh_motion[0] = mesh_motion[0] + mesh_motion[1] * dt
-    om = mesh_motion[2]
-    q = bodies.mesh_orientation[0]
+    mesh_motion[3 * f] = mesh_motion[3 * f] + mesh_motion[3 * f + 1] * dt
+    om = mesh_motion[3 * f + 2]
+    q = bodies.mesh_orientation[f]
     dq = wp.quatd(om[0], om[1], om[2], wp.float64(0.0)) * q
     q = wp.quatd(q[0] + HALF * dt * dq[0], q[1] + HALF * dt * dq[1], q[2] + HALF * dt * dq[2],
                  q[3] + HALF * dt * dq[3])
-    bodies.mesh_orientation[0] = wp.normalize(q)
+    bodies.mesh_orientation[f] = wp.normalize(q)
 
 
-def advance_mesh_body(device, bodies: Bodies, reactions: Reactions, wrench_sum: wp.array,
-                      dt: float) -> None:
-    """Launch `advance_mesh`: the mesh on by dt (s), its step's load (from `reactions`) added
-    to wrench_sum (force N, torque N m)."""
-    wp.launch(advance_mesh, dim=1, device=device, inputs=[bodies, reactions, wrench_sum, wp.float64(dt)])
+def advance_mesh_body(device, n_fields: int, bodies: Bodies, reactions: Reactions,
+                      wrench_sum: wp.array, dt: float) -> None:
+    """Launch `advance_mesh`: each of the n_fields meshes on by dt (s), its step's load (from
+    `reactions`) added to wrench_sum (force N, torque N m; 2 f and 2 f + 1)."""
+    wp.launch(advance_mesh, dim=n_fields, device=device,
+              inputs=[bodies, reactions, wrench_sum, wp.float64(dt)])

@@ -220,7 +220,7 @@ class Stepper:
                          md.law, md.water_law, self.dt, old, new, self._pairs, bd.arrays, self._loads,
                          bd.reactions, self.shared_pairs)
         if bd.mesh is not None:
-            advance_mesh_body(self.device, bd.arrays, bd.reactions, bd.mesh_wrench_sum,
+            advance_mesh_body(self.device, md.n_fields, bd.arrays, bd.reactions, bd.mesh_wrench_sum,
                               self.dt if bd.mesh_moving else 0.0)
         integrate_floes(self.device, dim, self._floes, st.x32, st.fixed, selection,
                         self.coarse_ratio, self._loads, self.dt, st.dissipation_step)
