@@ -25,17 +25,20 @@ def set_frozen(i: int, far: int, frozen: wp.array(dtype=wp.int32), awake: wp.arr
 
 @wp.kernel
 def freeze_far_field(
-    x: wp.array(dtype=wp.vec3d), centre: wp.vec2d, heading: wp.float64,
+    x: wp.array(dtype=wp.vec3d), field: wp.array(dtype=wp.int32),
+    ship: wp.array(dtype=wp.vec3d),           # per field: the hull's centre x, y (m) and heading
     half_length: wp.float64, half_beam: wp.float64,
     behind: wp.float64, beyond: wp.float64,   # negative: that rule is off
     frozen: wp.array(dtype=wp.int32), awake: wp.array(dtype=wp.int32),
     v: wp.array(dtype=wp.vec3d), w: wp.array(dtype=wp.vec3d),
 ):
-    """Frozen = behind the stern by more than `behind` along the course, or farther than
-    `beyond` from the hull's waterline rectangle (2 half_length by 2 half_beam about
-    `centre`); see set_frozen."""
+    """Frozen = behind the stern of the floe's field's ship by more than `behind` along the
+    course, or farther than `beyond` from its hull's waterline rectangle (2 half_length by
+    2 half_beam about its centre); see set_frozen."""
     i = wp.tid()
     zero = wp.float64(0.0)
+    centre = ship[field[i]]
+    heading = centre[2]
     c = wp.cos(heading)
     s = wp.sin(heading)
     dx = x[i][0] - centre[0]

@@ -76,6 +76,7 @@ class Stepper:
         self._awake_old = wp.ones(n, dtype=wp.int32, device=d)
         self._no_ids = wp.zeros(1, dtype=wp.int32, device=d)
         self._ids = wp.zeros(65, dtype=wp.int32, device=d)   # the listed floes: count, ids
+        self._ships = None     # the far-field freeze's ships (centre x, y, heading) per field
         # the kernels' views of the floes, their loads and histories (the same arrays all run)
         self._floes, self._loads, self._histories = state.kernel_views(model)
         self._pairs = pair_store(n, d)   # each step's floe pairs (scratch, see floe_contact)
@@ -339,18 +340,29 @@ class Stepper:
                 st.frozen, st.awake, st.v, st.w])
         return st.n_frozen()
 
-    def freeze_far_field(self, centre_xy, heading_rad: float, half_length_m: float,
+    def freeze_far_field(self, centre_xy, heading_rad, half_length_m: float,
                          half_beam_m: float, behind_m: float | None,
                          beyond_m: float | None) -> None:
         """On the device, without a copy to the host (a GPU run would wait for it): frozen
         exactly the floes more than `behind_m` behind the stern along the course, or
         farther than `beyond_m` from the hull's waterline rectangle (half_length_m by
-        half_beam_m about centre_xy); the others are released. None: that rule is off."""
+        half_beam_m about centre_xy); the others are released. None: that rule is off.
+        centre_xy (2,) and heading_rad: one ship for every field; (F, 2) and (F,): each
+        field's own."""
         st = self.state
         if st.n == 0:
             return
+        ships = np.column_stack([np.asarray(centre_xy, float).reshape(-1, 2),
+                                 np.asarray(heading_rad, float).reshape(-1)])
+        if len(ships) == 1:
+            ships = np.repeat(ships, self.model.n_fields, 0)
+        if len(ships) != self.model.n_fields:
+            raise ValueError(f"far-field freeze: one ship per field ({self.model.n_fields}) or one for all")
+        if self._ships is None:
+            self._ships = wp.zeros(len(ships), dtype=wp.vec3d, device=self.device)
+        self._ships.assign(ships)
         wp.launch(freeze_far_field, dim=st.n, device=self.device, inputs=[
-            st.x, wp.vec2d(*map(float, centre_xy)), wp.float64(heading_rad),
+            st.x, self.model.field, self._ships,
             wp.float64(half_length_m), wp.float64(half_beam_m),
             wp.float64(-1.0 if behind_m is None else behind_m),
             wp.float64(-1.0 if beyond_m is None else beyond_m),

@@ -1,7 +1,8 @@
 """Several ice fields batched in one DEM (FloeModel's `field`): laid over one another in the
 same box, they never meet, and each steps bit for bit as it does alone, on every device,
 through the graph replay, the sleep checks and the multirate short steps; with a hull in
-each field at its own pose, each field's floes, hull load and wall reactions are its own."""
+each field at its own pose and the far field frozen about it, each field's floes, hull
+load, frozen floes and wall reactions are its own."""
 
 import dataclasses
 import math
@@ -111,31 +112,38 @@ def hull_pose(seed: int, t_s: float):
 
 
 def tow_hulls(dem, seeds, intervals=120):
-    """Each field's hull set at its pose every coupling interval, as a case's ship sets it;
-    the hull loads of every interval (one row a field), and the state."""
-    loads = []
+    """Each field's hull set at its pose every coupling interval, as a case's ship sets it,
+    and the far field frozen about it (beyond 0.8 m of the hull, 0.3 m behind its stern);
+    the hull loads of every interval (one row a field), the frozen counts, and the state."""
+    loads, frozen = [], []
     for k in range(intervals):
         poses = [hull_pose(s, dem.state.time) for s in seeds]
         dem.bodies.set_mesh_poses(*(np.array([p[c] for p in poses]) for c in range(4)))
+        heading = [2.0 * math.atan2(p[1][2], p[1][3]) for p in poses]
+        dem.stepper.freeze_far_field([p[0][:2] for p in poses], heading, 0.4, 0.25, 0.3, 0.8)
+        frozen.append(dem.state.frozen.numpy().reshape(len(seeds), -1).sum(1))
         dem.stepper.run(dem.stepper.steps_per_interval, graph_steps=dem.stepper.steps_per_interval)
         loads.append(dem.bodies.take_mesh_loads(dem.state.steps))
-    return loads, dem.state.arrays()
+    return loads, np.array(frozen), dem.state.arrays()
 
 
 @pytest.mark.parametrize("device", DEVICES)
 @pytest.mark.parametrize("mode", ["graph", "multirate"])
 def test_each_batched_field_meets_its_own_hull_as_it_does_alone(device, mode):
-    """Three fields, each towed through by a box hull on its own course: field k's floes,
-    its hull's load (force, torque, zones, contacts) every interval and its walls'
-    reactions are bit for bit those of field k alone with its hull."""
+    """Three fields, each towed through by a box hull on its own course, the far field
+    frozen about it: field k's floes, its hull's load (force, torque, zones, contacts)
+    every interval, its frozen floes and its walls' reactions are bit for bit those of
+    field k alone with its hull."""
     dem = make_dem(device, SEEDS, mode, hull=True)
-    loads, state = tow_hulls(dem, SEEDS)
+    loads, frozen, state = tow_hulls(dem, SEEDS)
+    assert frozen.min() > 0 and (np.diff(frozen, axis=0) < 0).any()   # held, and let go
     walls = dem.bodies.body_force.numpy().reshape(len(SEEDS), -1, 3)
     touched = (np.array([step["contacts"] for step in loads]) > 0).sum(0)
     assert touched.min() >= 20, touched           # every hull met floes in 20 of its 120 intervals
     for k, seed in enumerate(SEEDS):
         own = make_dem(device, (seed,), mode, hull=True)
-        own_loads, own_state = tow_hulls(own, (seed,))
+        own_loads, own_frozen, own_state = tow_hulls(own, (seed,))
+        assert np.array_equal(frozen[:, k], own_frozen[:, 0])
         part = slice(k * N, (k + 1) * N)
         for name in ("x", "q", "v", "w"):
             assert np.array_equal(state[name][part], own_state[name]), (k, name)
@@ -157,3 +165,5 @@ def test_mesh_poses_are_one_per_field_or_one_for_all():
         dem.bodies.set_mesh_poses(*(np.array([p] * 2) for p in pose))
     with pytest.raises(ValueError, match="the model has 3 fields"):
         dem.bodies.take_mesh_load(dem.state.steps)
+    with pytest.raises(ValueError, match=r"one ship per field \(3\) or one for all"):
+        dem.stepper.freeze_far_field([[0.0, 0.0]] * 2, [0.0, 0.0], 0.4, 0.25, 0.3, 0.8)
