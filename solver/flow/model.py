@@ -23,17 +23,22 @@ wp.set_module_options(KERNEL_OPTIONS)
 
 
 @wp.kernel
-def floe_flow(x: wp.array(dtype=wp.vec3d), tree: TreeArrays,
-              ship_x: wp.vec3d, heading: wp.float64, cutoff: wp.float64,
-              prop_at: wp.vec3d, dv: wp.float64, radius: wp.float64, r_inf: wp.float64,
-              spreading: wp.float64, frozen: wp.array(dtype=wp.int32),
-              water_velocity: wp.array(dtype=wp.vec3d)):
-    """Each floe's water velocity (m/s, earth frame); a floe `frozen` (1) keeps its old one."""
+def floe_flow(x: wp.array(dtype=wp.vec3d), field: wp.array(dtype=wp.int32), tree: TreeArrays,
+              ship_x: wp.array(dtype=wp.vec3d), ship_jet: wp.array(dtype=wp.vec3d),
+              cutoff: wp.float64, prop_at: wp.vec3d, radius: wp.float64, spreading: wp.float64,
+              frozen: wp.array(dtype=wp.int32), water_velocity: wp.array(dtype=wp.vec3d)):
+    """Each floe's water velocity (m/s, earth frame) from its field's ship: at ship_x (m),
+    ship_jet its heading, the jet's far-wake speed dv (m/s) and radius r_inf (m). A floe
+    `frozen` (1) keeps its old one."""
     i = wp.tid()
     if frozen[i] == 1:
         return
     zero = wp.float64(0.0)
-    rel = x[i] - ship_x
+    f = field[i]
+    heading = ship_jet[f][0]
+    dv = ship_jet[f][1]
+    r_inf = ship_jet[f][2]
+    rel = x[i] - ship_x[f]
     c = wp.cos(heading)
     s = wp.sin(heading)
     # body frame (x forward, y to port), z measured from the waterline
@@ -41,7 +46,7 @@ def floe_flow(x: wp.array(dtype=wp.vec3d), tree: TreeArrays,
     vel = wp.vec3d(zero, zero, zero)
     if wp.length(wp.vec3d(p[0], p[1], zero)) < cutoff:
         # the hull's sources and their images, by the stackless tree walk of PanelTree
-        vel = tree_velocity(tree, p, p, zero)
+        vel = tree_velocity(tree, p, p, zero, f)
         if dv > zero:
             xb = prop_at[0] - p[0]                     # behind the disk
             if xb > -wp.float64(4.0) * radius:
@@ -62,15 +67,20 @@ class FlowModel:
 
     def __init__(self, floes, body_vertices, body_triangles, flow_cfg: dict, propeller_at_m,
                  propeller_radius_m: float, rho: float, lpp_m: float, free_surface: bool = False,
-                 floe_radius_m=None, g_m_s2: float | None = None):
+                 floe_radius_m=None, g_m_s2: float | None = None, field=None):
         choose_atomics()
         self.floes = floes
+        # `field` (device int32 array, one index a floe; None: every floe in field 0): the
+        # ice fields of a batched DEM, each with a ship of its own (`update` takes one row
+        # a field)
+        self.field = field
+        self.n_fields = 1 if field is None else int(field.numpy().max()) + 1 if field.shape[0] else 1
         self.cfg = flow_cfg
         self.panels = HullPanels(body_vertices, body_triangles) if flow_cfg["hull_flow"] else None
         self.tree = (PanelTree(self.panels.centres, cores_m=self.panels.cores_m)
                      if self.panels is not None else None)
         self.n_nodes = len(self.tree.start) if self.tree is not None else 0
-        self.arrays = tree_arrays(self.tree, self.n_nodes, floes.device)
+        self.arrays = tree_arrays(self.tree, self.n_nodes, floes.device, self.n_fields)
         self.prop_at = np.asarray(propeller_at_m, float)
         self.radius = propeller_radius_m
         self.rho = rho
@@ -83,27 +93,51 @@ class FlowModel:
             self.surface = SurfaceModel(floes, self.arrays, body_vertices, floe_radius_m, self.cutoff,
                                         g_m_s2)
 
-    def update(self, position, heading: float, u: float, v: float, r: float,
-               thrust_n: float, advance_speed_m_s: float, frozen=None) -> None:
-        """The water at the floes for the ship's pose and motion. `frozen` (int32 device array,
-        1: skip): floes whose water is not read before the next update (held still by the
-        far-field freeze until then: the owner freezes them on the same cadence, before
-        this); their old values stay. None: every floe."""
-        if self.floes.n == 0:
+    def update(self, position, heading, u, v, r, thrust_n, advance_speed_m_s, frozen=None) -> None:
+        """The water at the floes for the ship's pose and motion: position (3,) m, heading
+        rad, u, v m/s, r rad/s, the propeller's thrust N and advance speed m/s; or one row
+        a field of each (position (F, 3)). `frozen` (int32 device array, 1: skip): floes
+        whose water is not read before the next update (held still by the far-field freeze
+        until then: the owner freezes them on the same cadence, before this); their old
+        values stay. None: every floe."""
+        n, d = self.floes.n, self.floes.device
+        if n == 0:
             return
         if frozen is None:
-            if self._none_frozen is None or self._none_frozen.shape[0] != self.floes.n:
-                self._none_frozen = wp.zeros(self.floes.n, dtype=wp.int32, device=self.floes.device)
+            if self._none_frozen is None or self._none_frozen.shape[0] != n:
+                self._none_frozen = wp.zeros(n, dtype=wp.int32, device=d)
             frozen = self._none_frozen
+        if self.field is None or self.field.shape[0] != n:
+            self.field = wp.zeros(n, dtype=wp.int32, device=d)
+        ships = ship_rows(self.n_fields, position=position, heading=heading, u=u, v=v, r=r,
+                          thrust=thrust_n, advance=advance_speed_m_s)
         if self.tree is not None:
-            set_strengths(self.arrays, self.tree, self.panels.strengths(u, v, r))
-        dv, r_inf = (far_wake(thrust_n, advance_speed_m_s, self.radius, self.rho)
-                     if self.cfg["slipstream"] else (0.0, self.radius))
-        wp.launch(floe_flow, dim=self.floes.n, device=self.floes.device, inputs=[
-            self.floes.x, self.arrays,
-            wp.vec3d(*map(float, position)), wp.float64(heading), wp.float64(self.cutoff),
-            wp.vec3d(*map(float, self.prop_at)), wp.float64(dv), wp.float64(self.radius),
-            wp.float64(r_inf), wp.float64(self.cfg["jet_spreading_rate"]), frozen,
-            self.floes.water_velocity])
+            set_strengths(self.arrays, self.tree,
+                          [self.panels.strengths(s["u"], s["v"], s["r"]) for s in ships])
+        jets = [far_wake(s["thrust"], s["advance"], self.radius, self.rho) if self.cfg["slipstream"]
+                else (0.0, self.radius) for s in ships]
+        ship_x = wp.array([s["position"] for s in ships], dtype=wp.vec3d, device=d)
+        ship_jet = wp.array([(s["heading"], dv, r_inf) for s, (dv, r_inf) in zip(ships, jets)],
+                            dtype=wp.vec3d, device=d)
+        wp.launch(floe_flow, dim=n, device=d, inputs=[
+            self.floes.x, self.field, self.arrays, ship_x, ship_jet, wp.float64(self.cutoff),
+            wp.vec3d(*map(float, self.prop_at)), wp.float64(self.radius),
+            wp.float64(self.cfg["jet_spreading_rate"]), frozen, self.floes.water_velocity])
         if self.surface is not None:
-            self.surface.update(position, heading, u, v, r, frozen)
+            self.surface.update(ship_x, wp.array([(s["heading"], s["u"], s["v"], s["r"]) for s in ships],
+                                                 dtype=wp.vec4d, device=d), self.field, frozen)
+
+
+def ship_rows(n_fields: int, **values) -> list[dict]:
+    """One dict of the ship's values a field, from scalars (every field the same ship; a
+    position of 3) or from one value a field."""
+    position = np.asarray(values.pop("position"), float).reshape(-1, 3)
+    rows = {k: np.asarray(v, float).reshape(-1) for k, v in values.items()}
+    rows["position"] = position
+    for k, v in rows.items():
+        if len(v) == 1:
+            rows[k] = np.repeat(v, n_fields, 0)
+        if len(rows[k]) != n_fields:
+            raise ValueError(f"flow update: {k}: one per field ({n_fields}) or one for all")
+    return [{k: (rows[k][f] if k == "position" else float(rows[k][f])) for k in rows}
+            for f in range(n_fields)]

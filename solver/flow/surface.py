@@ -69,11 +69,11 @@ def surface_height(points_m, panels, u: float, v: float, r: float, g_m_s2: float
 
 @wp.func
 def lid_height(tree: TreeArrays, x: wp.float64, y: wp.float64, near: wp.vec3d, reach: wp.float64,
-               u: wp.float64, v: wp.float64, r: wp.float64, g: wp.float64) -> wp.float64:
-    """zeta (m) at body-frame (x, y) on the lid, as `surface_height`, the tree walked as for
-    every point within reach (m) of near (`tree_velocity`)."""
+               u: wp.float64, v: wp.float64, r: wp.float64, g: wp.float64, field: int) -> wp.float64:
+    """zeta (m) at body-frame (x, y) on the lid of field `field`'s ship, as `surface_height`,
+    the tree walked as for every point within reach (m) of near (`tree_velocity`)."""
     p = wp.vec3d(x, y, wp.float64(0.0))
-    w = tree_velocity(tree, p, near, reach)
+    w = tree_velocity(tree, p, near, reach, field)
     vp = wp.vec3d(u - r * y, v + r * x, wp.float64(0.0))
     return (wp.float64(2.0) * wp.dot(vp, w) - wp.dot(w, w)) / (wp.float64(2.0) * g)
 
@@ -94,19 +94,26 @@ def inside_waterline(x: wp.float64, y: wp.float64, half_breadth: wp.array(dtype=
 
 
 @wp.kernel
-def floe_surface(x: wp.array(dtype=wp.vec3d), radius: wp.array(dtype=wp.float64), tree: TreeArrays,
+def floe_surface(x: wp.array(dtype=wp.vec3d), field: wp.array(dtype=wp.int32),
+                 radius: wp.array(dtype=wp.float64), tree: TreeArrays,
                  half_breadth: wp.array(dtype=wp.float64), wl_x0: wp.float64, wl_dx: wp.float64,
-                 ship_x: wp.vec3d, heading: wp.float64, cutoff: wp.float64, u: wp.float64,
-                 v: wp.float64, r: wp.float64, g: wp.float64, frozen: wp.array(dtype=wp.int32),
+                 ship_x: wp.array(dtype=wp.vec3d), ship_motion: wp.array(dtype=wp.vec4d),
+                 cutoff: wp.float64, g: wp.float64, frozen: wp.array(dtype=wp.int32),
                  water_surface: wp.array(dtype=wp.vec3d)):
-    """Each floe's surface plane: (zeta m, d zeta / dx, d zeta / dy), earth frame; flat for a
+    """Each floe's surface plane: (zeta m, d zeta / dx, d zeta / dy), earth frame, from its
+    field's ship (at ship_x, m; ship_motion its heading rad, u, v m/s, r rad/s); flat for a
     floe whose centre is inside the hull's waterline (under the hull), and one-sided where
     a point of the stencil is inside it. A floe `frozen` (1) keeps its old plane."""
     i = wp.tid()
     if frozen[i] == 1:
         return
     zero = wp.float64(0.0)
-    rel = x[i] - ship_x
+    f = field[i]
+    heading = ship_motion[f][0]
+    u = ship_motion[f][1]
+    v = ship_motion[f][2]
+    r = ship_motion[f][3]
+    rel = x[i] - ship_x[f]
     c = wp.cos(heading)
     s = wp.sin(heading)
     px = c * rel[0] + s * rel[1]
@@ -115,7 +122,7 @@ def floe_surface(x: wp.array(dtype=wp.vec3d), radius: wp.array(dtype=wp.float64)
     if wp.sqrt(px * px + py * py) < cutoff and not inside_waterline(px, py, half_breadth, wl_x0, wl_dx):
         d = wp.float64(0.5) * radius[i]
         c0 = wp.vec3d(px, py, zero)   # the five points share one walk's choices (treecode.py)
-        zeta = lid_height(tree, px, py, c0, d, u, v, r, g)
+        zeta = lid_height(tree, px, py, c0, d, u, v, r, g, f)
         slope = wp.vec2d(zero, zero)
         for axis in range(2):
             ex = wp.float64(1 - axis)
@@ -124,10 +131,10 @@ def floe_surface(x: wp.array(dtype=wp.vec3d), radius: wp.array(dtype=wp.float64)
             lo = zeta
             span = zero
             if not inside_waterline(px + d * ex, py + d * ey, half_breadth, wl_x0, wl_dx):
-                hi = lid_height(tree, px + d * ex, py + d * ey, c0, d, u, v, r, g)
+                hi = lid_height(tree, px + d * ex, py + d * ey, c0, d, u, v, r, g, f)
                 span = span + d
             if not inside_waterline(px - d * ex, py - d * ey, half_breadth, wl_x0, wl_dx):
-                lo = lid_height(tree, px - d * ex, py - d * ey, c0, d, u, v, r, g)
+                lo = lid_height(tree, px - d * ex, py - d * ey, c0, d, u, v, r, g, f)
                 span = span + d
             if span > zero:
                 slope[axis] = (hi - lo) / span
@@ -170,13 +177,14 @@ class SurfaceModel:
         self.cutoff = cutoff_m
         self.g = GRAVITY_M_S2 if g_m_s2 is None else g_m_s2
 
-    def update(self, position, heading: float, u: float, v: float, r: float, frozen) -> None:
-        """The floes' surface planes for the ship's pose and motion, but for the `frozen`
-        ones (int32 device array, 1: skip; see FlowModel.update)."""
+    def update(self, ship_x: wp.array, ship_motion: wp.array, field: wp.array, frozen) -> None:
+        """The floes' surface planes for each field's ship (device arrays, one row a field:
+        ship_x its position, m; ship_motion its heading rad, u, v m/s, r rad/s), but for the
+        `frozen` ones (int32 device array, 1: skip; see FlowModel.update)."""
         if self.floes.n == 0:
             return
         f64 = wp.float64
         wp.launch(floe_surface, dim=self.floes.n, device=self.floes.device, inputs=[
-            self.floes.x, self.radius, self.tree, self.half_breadth, f64(self.wl_x0), f64(self.wl_dx),
-            wp.vec3d(*map(float, position)), f64(heading),
-            f64(self.cutoff), f64(u), f64(v), f64(r), f64(self.g), frozen, self.floes.water_surface])
+            self.floes.x, field, self.radius, self.tree, self.half_breadth, f64(self.wl_x0),
+            f64(self.wl_dx), ship_x, ship_motion, f64(self.cutoff), f64(self.g), frozen,
+            self.floes.water_surface])

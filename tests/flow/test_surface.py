@@ -167,3 +167,45 @@ def test_frozen_floes_keep_their_water_and_the_others_get_the_same():
                        (floes.water_surface.numpy(), every_surface)):
         assert np.array_equal(got[mask == 1], stale[mask == 1])
         assert np.array_equal(got[mask == 0], every[mask == 0])
+
+
+def test_each_field_of_a_batch_gets_the_water_of_its_own_ship():
+    """FlowModel with `field` (a batched DEM, a ship a field): three ships at their own pose,
+    motion and thrust (hull flow, slipstream and surface on); every floe's water velocity
+    and surface plane are bit for bit what a one-field model gives it with its field's
+    ship, and the fields' waters differ."""
+    from solver.config import load_study
+    from solver.ship.build import flow_panel_mesh
+
+    cfg = load_study("configs/paper.yaml").cases["V2"]
+    pv, pt = flow_panel_mesh(cfg, 997.0)
+    rng = np.random.default_rng(11)
+    pts = np.column_stack([rng.uniform(-8, 8, 600), rng.uniform(-5, 5, 600), np.full(600, -0.02)])
+    field = np.arange(600) % 3
+    ships = [((0.5, -0.3, 0.0), 0.2, 1.1, 0.05, 0.02, 30.0, 0.9),
+             ((-1.0, 0.8, 0.0), -0.5, 0.8, -0.1, -0.06, 12.0, 0.7),
+             ((2.0, 1.5, 0.0), 1.4, 1.3, 0.2, 0.1, 45.0, 1.0)]
+
+    def model(field_array=None):
+        floes = floes_at(pts, 0.1)
+        flow = FlowModel(floes, pv, pt, dict(cfg["flow"], slipstream=True), (-3.5, 0.0, -0.3), 0.122,
+                         997.0, cfg["ship"]["lpp_m"], free_surface=True, floe_radius_m=0.1,
+                         field=field_array)
+        return floes, flow
+
+    floes, flow = model(wp.array(field.astype(np.int32), dtype=wp.int32, device="cpu"))
+    flow.update(*(np.array([s[k] for s in ships]) for k in range(7)))
+    got = floes.water_velocity.numpy(), floes.water_surface.numpy()
+    alone = []
+    for k, ship in enumerate(ships):
+        own_floes, own = model()
+        own.update(*ship)
+        alone.append((own_floes.water_velocity.numpy(), own_floes.water_surface.numpy()))
+        mine = field == k
+        assert np.array_equal(got[0][mine], alone[k][0][mine]), k
+        assert np.array_equal(got[1][mine], alone[k][1][mine]), k
+    # the control: with another ship the same floes get other water
+    for k in (1, 2):
+        mine = field == k
+        assert np.abs(alone[0][0][mine] - got[0][mine]).max() > 1e-3
+        assert np.abs(alone[0][1][mine] - got[1][mine]).max() > 1e-5
