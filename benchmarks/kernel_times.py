@@ -60,10 +60,11 @@ def run_listed_one_by_one(self, n_steps):
         self._ids.assign(listed)
         selection = struct_from(Selection, self.state, fine_only=1, ids=self._ids, use_ids=1)
         radius = float(2.0 * self.model.radius_max + self._long_step_travel_m())
+        parity = st.steps % 2      # the first short step's (the histories alternate by step)
         for s in range(m - 1):
             self.bodies.body_force.zero_()
             self.bodies.body_torque.zero_()
-            self._step_launches((st.steps % 2 + s) % 2, selection, self._ids.shape[0] - 1, radius)
+            self._step_launches((parity + s) % 2, selection, self._ids.shape[0] - 1, radius)
             st.time += self.dt
             st.steps += 1
     self.step(n_steps % m)

@@ -5,7 +5,8 @@ time loop, recorded into run.nc (docs/data-format.md).
 holds, and `simulate_case` loops. Every coupling interval dt_s (`dem.ship_step_s`, n DEM
 steps):
  1. the hull mesh gets the ship's pose and velocity; the DEM moves it on every step;
- 2. every `flow.update_interval_s`, the water velocity at the floes (solver.flow);
+ 2. every `flow.update_interval_s`, the far field frozen (`dem.freeze_*`), then the water
+    velocity at the floes (solver.flow);
  3. n DEM steps (a captured graph where possible);
  4. the ice load on the hull, averaged over those steps, turned into body axes;
  5. one RK4 step of the ship with that load held (a loose, explicit coupling: the ship
@@ -231,7 +232,7 @@ class Recorder:
 
 def _ice_interval(run: CoupledRun, st: ShipState, k: int, rudder_deg: float):
     """One coupling interval of the floes (interval k): the hull mesh put at the ship's pose,
-    the flow and the far-field freeze updated on their cadence, the DEM's steps. Returns
+    the far-field freeze and then the flow updated on their cadence, the DEM's steps. Returns
     the ice wrench and zone forces in body axes and the hull contacts per step."""
     ship, man, dem, flow = run.ship, run.manoeuvre, run.dem, run.flow
     pos, quat = ship.pose(st)

@@ -46,6 +46,16 @@ def mesh_volume(vertices: np.ndarray, triangles: np.ndarray) -> float:
     return float(np.einsum("ij,ij->i", v[:, 0], np.cross(v[:, 1], v[:, 2])).sum() / 6.0)
 
 
+def per_field(values, width: int, n_fields: int, what: str) -> np.ndarray:
+    """(n_fields, width) rows from one row a field, or one row for every field."""
+    rows = np.asarray(values, float).reshape(-1, width)
+    if len(rows) == 1:
+        rows = np.repeat(rows, n_fields, 0)
+    if len(rows) != n_fields:
+        raise ValueError(f"{what}: one per field ({n_fields}) or one for all")
+    return rows
+
+
 class Bodies:
     """Walls and the mesh body that the floes of `model` meet, on its device.
 
@@ -209,14 +219,10 @@ class Bodies:
     def set_mesh_poses(self, positions, quats_xyzw, velocities, omegas):
         """Each field's mesh pose and motion, one row a field (as `set_mesh_pose`; one row:
         every field's)."""
-        motion = np.stack([np.asarray(a, float).reshape(-1, 3) for a in (positions, velocities, omegas)], 1)
-        quats = np.asarray(quats_xyzw, float).reshape(-1, 4)
-        if len(motion) == 1:
-            motion, quats = np.repeat(motion, self.n_fields, 0), np.repeat(quats, self.n_fields, 0)
-        if len(motion) != self.n_fields or len(quats) != self.n_fields:
-            raise ValueError(f"mesh poses: one per field ({self.n_fields}) or one for all")
-        self.mesh_motion.assign(motion.reshape(-1, 3))
-        self.mesh_orientation.assign(quats)
+        rows = [per_field(a, width, self.n_fields, "mesh poses")
+                for a, width in ((positions, 3), (velocities, 3), (omegas, 3), (quats_xyzw, 4))]
+        self.mesh_motion.assign(np.stack(rows[:3], 1).reshape(-1, 3))
+        self.mesh_orientation.assign(rows[3])
 
     def take_mesh_loads(self, steps: int) -> dict:
         """Each field's mesh load averaged over the steps since the last call, `steps` being

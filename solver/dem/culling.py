@@ -30,7 +30,7 @@ def sleep(
     asleep whatever stirs it.
     """
     i = wp.tid()
-    if frozen[i] == 1:     # held for good (Stepper.freeze): nothing wakes it
+    if frozen[i] == 1:     # held (Stepper.freeze, the far-field freeze): nothing wakes it
         awake[i] = 0
         return
     # the floe's own state first: one that moves, is loaded or touches is awake whatever

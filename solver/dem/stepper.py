@@ -9,6 +9,7 @@ import numpy as np
 import warp as wp
 
 from ..constants import GRAVITY_M_S2
+from .bodies import per_field
 from .culling import check_sleep, classify_rates
 from .far_field import apply_frozen, freeze_far_field
 from .floe_arrays import Selection, struct_from
@@ -352,12 +353,9 @@ class Stepper:
         st = self.state
         if st.n == 0:
             return
-        ships = np.column_stack([np.asarray(centre_xy, float).reshape(-1, 2),
-                                 np.asarray(heading_rad, float).reshape(-1)])
-        if len(ships) == 1:
-            ships = np.repeat(ships, self.model.n_fields, 0)
-        if len(ships) != self.model.n_fields:
-            raise ValueError(f"far-field freeze: one ship per field ({self.model.n_fields}) or one for all")
+        nf = self.model.n_fields
+        ships = np.column_stack([per_field(centre_xy, 2, nf, "far-field freeze: ships"),
+                                 per_field(heading_rad, 1, nf, "far-field freeze: ships")])
         if self._ships is None:
             self._ships = wp.zeros(len(ships), dtype=wp.vec3d, device=self.device)
         self._ships.assign(ships)

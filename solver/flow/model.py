@@ -108,6 +108,8 @@ class FlowModel:
                 self._none_frozen = wp.zeros(n, dtype=wp.int32, device=d)
             frozen = self._none_frozen
         if self.field is None or self.field.shape[0] != n:
+            if self.n_fields > 1:
+                raise ValueError(f"flow update: {n} floes, but `field` has {self.field.shape[0]}")
             self.field = wp.zeros(n, dtype=wp.int32, device=d)
         ships = ship_rows(self.n_fields, position=position, heading=heading, u=u, v=v, r=r,
                           thrust=thrust_n, advance=advance_speed_m_s)

@@ -165,5 +165,8 @@ def test_mesh_poses_are_one_per_field_or_one_for_all():
         dem.bodies.set_mesh_poses(*(np.array([p] * 2) for p in pose))
     with pytest.raises(ValueError, match="the model has 3 fields"):
         dem.bodies.take_mesh_load(dem.state.steps)
-    with pytest.raises(ValueError, match=r"one ship per field \(3\) or one for all"):
+    with pytest.raises(ValueError, match=r"far-field freeze: ships: one per field \(3\) or one for all"):
         dem.stepper.freeze_far_field([[0.0, 0.0]] * 2, [0.0, 0.0], 0.4, 0.25, 0.3, 0.8)
+    # a row for all beside a row a field: each is spread on its own
+    dem.bodies.set_mesh_poses([pose[0]] * 3, [pose[1]] * 3, pose[2], pose[3])
+    dem.stepper.freeze_far_field([[0.0, 0.0]] * 3, 0.1, 0.4, 0.25, 0.3, 0.8)
