@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 import warp as wp
 
+from ..dem.bodies import per_field
 from ..dem.constants import KERNEL_OPTIONS, choose_atomics
 from .jet import far_wake
 from .panels import HullPanels, PanelTree
@@ -132,14 +133,8 @@ class FlowModel:
 
 def ship_rows(n_fields: int, **values) -> list[dict]:
     """One dict of the ship's values a field, from scalars (every field the same ship; a
-    position of 3) or from one value a field."""
-    position = np.asarray(values.pop("position"), float).reshape(-1, 3)
-    rows = {k: np.asarray(v, float).reshape(-1) for k, v in values.items()}
-    rows["position"] = position
-    for k, v in rows.items():
-        if len(v) == 1:
-            rows[k] = np.repeat(v, n_fields, 0)
-        if len(rows[k]) != n_fields:
-            raise ValueError(f"flow update: {k}: one per field ({n_fields}) or one for all")
-    return [{k: (rows[k][f] if k == "position" else float(rows[k][f])) for k in rows}
+    position of 3) or from one value a field (dem.bodies.per_field spreads them)."""
+    rows = {k: per_field(v, 3 if k == "position" else 1, n_fields, f"flow update: {k}")
+            for k, v in values.items()}
+    return [{k: (rows[k][f] if k == "position" else float(rows[k][f, 0])) for k in rows}
             for f in range(n_fields)]
