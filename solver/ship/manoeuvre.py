@@ -75,13 +75,24 @@ class Manoeuvre:
         return self.mode == "turn" and abs(math.degrees(state[2])) >= self.stop_deg
 
 
+def step_ships(ship: Ship, manoeuvres: list[Manoeuvre], t: float, states: np.ndarray, dt: float,
+               external) -> tuple[np.ndarray, np.ndarray]:
+    """One coupling step of several ships of one case, a manoeuvre each (the realizations
+    of a case): their rudders, one RK4 step of them all together (Ship.step on the array of
+    states), the constraints. states (ships, 10), external (ships, 6). Returns (states,
+    rudders deg)."""
+    rudders = np.array([m.rudder(t, s, dt) for m, s in zip(manoeuvres, states)])
+    rps = ship.rps if manoeuvres[0].propelled else 0.0
+    new = ship.step(states, dt, rudders, external, rps)
+    return np.array([m.constrain(t + dt, s) for m, s in zip(manoeuvres, new)]), rudders
+
+
 def step_ship(ship: Ship, man: Manoeuvre, t: float, state: np.ndarray, dt: float,
               external=(0.0,) * 6) -> tuple[np.ndarray, float]:
-    """One coupling step of the ship: rudder, RK4, constraints. Returns (state, rudder)."""
-    rudder = man.rudder(t, state, dt)
-    rps = ship.rps if man.propelled else 0.0
-    new = ship.step(state, dt, rudder, external, rps)
-    return man.constrain(t + dt, new), rudder
+    """One coupling step of one ship (`step_ships` of one). Returns (state, rudder)."""
+    states, rudders = step_ships(ship, [man], t, np.asarray(state, float)[None], dt,
+                                 np.asarray(external, float)[None])
+    return states[0], float(rudders[0])
 
 
 def run_open_water(ship: Ship, case: dict, dt: float | None = None, record_every: int = 10):

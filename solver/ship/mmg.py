@@ -33,8 +33,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
+
+from . import kernels
 
 
 @dataclass
@@ -94,6 +97,12 @@ class MMGShip:
     f_alpha: float = 2.747
     x_r: float = -0.5
 
+    @cached_property
+    def hull(self) -> kernels.Hull:
+        """The particulars as the kernels take them (made at first use: a ship is not changed
+        after, only replaced, as dataclasses.replace does)."""
+        return kernels.hull_struct(self)
+
     @property
     def mass_kg(self) -> float:
         return self.rho_kg_m3 * self.displacement_m3
@@ -107,126 +116,62 @@ class MMGShip:
         return q0 + q1 * j + q2 * j * j
 
 
-def loads(ship: MMGShip, u: float, v_m: float, r: float, delta_rad: float, n_rps: float) -> dict:
-    """Every force of the model at one state (MMG axes; N, N m): hull X_H, Y_H, N_H;
-    propeller thrust T, torque Q, advance ratio J_P, advance speed u_P = u (1 - w_P);
-    rudder normal force F_N, its parts X_R, Y_R, N_R, and the rudder inflow u_R, v_R."""
-    rho, L, d = ship.rho_kg_m3, ship.lpp_m, ship.draught_m
-    U = math.hypot(u, v_m)
-    out = dict(x_h=0.0, y_h=0.0, n_h=0.0, thrust=0.0, torque=0.0, j_p=0.0, u_p=0.0, f_n=0.0,
-               x_r=0.0, y_r=0.0, n_r=0.0, u_r=0.0, v_r=0.0, x_p=0.0)
-    dp = ship.propeller_diameter_m
-    if U < 1e-9:
-        if n_rps > 0:   # bollard: J = 0
-            out["thrust"] = rho * n_rps ** 2 * dp ** 4 * ship.thrust_coefficient(0.0)
-            out["torque"] = rho * n_rps ** 2 * dp ** 5 * ship.torque_coefficient(0.0)
-            out["x_p"] = (1.0 - ship.t_p) * out["thrust"]
-        return out
-    vp, rp = v_m / U, r * L / U
-    beta = math.atan2(-v_m, u)
-    q = 0.5 * rho * L * d * U * U
-    out["x_h"] = q * (-ship.r0 + ship.x_vv * vp ** 2 + ship.x_vr * vp * rp + ship.x_rr * rp ** 2
-                      + ship.x_vvvv * vp ** 4)
-    out["y_h"] = q * (ship.y_v * vp + ship.y_r * rp + ship.y_vvv * vp ** 3
-                      + ship.y_vvr * vp ** 2 * rp + ship.y_vrr * vp * rp ** 2 + ship.y_rrr * rp ** 3)
-    out["n_h"] = q * L * (ship.n_v * vp + ship.n_r * rp + ship.n_vvv * vp ** 3
-                          + ship.n_vvr * vp ** 2 * rp + ship.n_vrr * vp * rp ** 2
-                          + ship.n_rrr * rp ** 3)
-    # propeller
-    beta_p = beta - ship.x_p * rp
-    c2 = ship.c2_pos if beta_p > 0 else ship.c2_neg
-    one_minus_wp = (1.0 - ship.w_p0) * (1.0 + (1.0 - math.exp(-ship.c1 * abs(beta_p))) * (c2 - 1.0))
-    j = u * one_minus_wp / (n_rps * dp) if n_rps > 0 else 0.0
-    kt = ship.thrust_coefficient(j)
-    if n_rps > 0:
-        out["thrust"] = rho * n_rps ** 2 * dp ** 4 * kt
-        out["torque"] = rho * n_rps ** 2 * dp ** 5 * ship.torque_coefficient(j)
-    out["x_p"] = (1.0 - ship.t_p) * out["thrust"]
-    out["j_p"], out["u_p"] = j, u * one_minus_wp
-    # rudder
-    eta = dp / ship.rudder_span_m
-    if j > 1e-9 and n_rps > 0:
-        load = math.sqrt(1.0 + 8.0 * kt / (math.pi * j * j))
-        u_r = ship.epsilon * u * one_minus_wp * math.sqrt(
-            eta * (1.0 + ship.kappa * (load - 1.0)) ** 2 + 1.0 - eta)
-    else:
-        u_r = ship.epsilon * u * one_minus_wp
-    beta_r = beta - ship.l_r * rp
-    gamma = ship.gamma_r_pos if beta_r > 0 else ship.gamma_r_neg
-    v_r = U * gamma * beta_r
-    alpha_r = delta_rad - math.atan2(v_r, u_r)
-    f_n = 0.5 * rho * ship.rudder_area_m2 * (u_r ** 2 + v_r ** 2) * ship.f_alpha * math.sin(alpha_r)
-    out.update(f_n=f_n, u_r=u_r, v_r=v_r,
-               x_r=-(1.0 - ship.t_r) * f_n * math.sin(delta_rad),
-               y_r=-(1.0 + ship.a_h) * f_n * math.cos(delta_rad),
-               n_r=-(ship.x_r * L + ship.a_h * ship.x_h * L) * f_n * math.cos(delta_rad))
-    return out
+def loads(ship: MMGShip, u, v_m, r, delta_rad, n_rps) -> dict:
+    """Every force of the model at one state or at each of several (MMG axes; N, N m): hull
+    X_H, Y_H, N_H; propeller thrust T, torque Q, advance ratio J_P, advance speed
+    u_P = u (1 - w_P); rudder normal force F_N, its parts X_R, Y_R, N_R, and the rudder
+    inflow u_R, v_R. Numbers for numbers, arrays of the inputs' broadcast shape for arrays;
+    computed by solver.ship.kernels (the one implementation)."""
+    got = kernels.loads(ship.hull, u, v_m, r, delta_rad, n_rps)
+    if all(np.ndim(a) == 0 for a in (u, v_m, r, delta_rad, n_rps)):
+        return {k: float(v) for k, v in got.items()}
+    return got
 
 
-def forces(ship: MMGShip, u: float, v_m: float, r: float, delta_rad: float, n_rps: float):
+def forces(ship: MMGShip, u, v_m, r, delta_rad, n_rps):
     """(X, Y, N) of hull + propeller + rudder, and the propeller thrust (N)."""
     f = loads(ship, u, v_m, r, delta_rad, n_rps)
-    if math.hypot(u, v_m) < 1e-9:
-        return f["x_p"], 0.0, 0.0, f["thrust"]
     return (f["x_h"] + f["x_p"] + f["x_r"], f["y_h"] + f["y_r"], f["n_h"] + f["n_r"],
             f["thrust"])
 
 
 def accelerations(ship: MMGShip, u, v_m, r, X, Y, N):
-    """Solve the coupled motion equations for (u', v_m', r')."""
-    rho, L, d = ship.rho_kg_m3, ship.lpp_m, ship.draught_m
-    m = ship.mass_kg
-    mx = ship.mx * 0.5 * rho * L * L * d
-    my = ship.my * 0.5 * rho * L * L * d
-    jz = ship.jz * 0.5 * rho * L ** 4 * d
-    izg = m * (ship.radius_of_gyration_fraction * L) ** 2
-    xg = ship.x_g_m
-    du = (X + (m + my) * v_m * r + xg * m * r * r) / (m + mx)
-    # [[m + my, xg m], [xg m, izg + xg^2 m + jz]] [v', r'] = [Y - (m + mx) u r, N - xg m u r]
-    a11, a12, a22 = m + my, xg * m, izg + xg * xg * m + jz
-    b1, b2 = Y - (m + mx) * u * r, N - xg * m * u * r
-    det = a11 * a22 - a12 * a12
-    dv = (b1 * a22 - a12 * b2) / det
-    dr = (a11 * b2 - a12 * b1) / det
-    return du, dv, dr
+    """Solve the coupled motion equations for (u', v_m', r') (solver.ship.kernels)."""
+    acc = kernels.accelerations(ship.hull, u, v_m, r, X, Y, N)
+    if all(np.ndim(a) == 0 for a in (u, v_m, r, X, Y, N)):
+        return tuple(float(a) for a in acc)
+    return acc[..., 0], acc[..., 1], acc[..., 2]
 
 
 def simulate(ship: MMGShip, duration_s: float, dt: float, u0: float, n_rps: float,
              rudder_deg, external=None):
-    """RK4 in time. `rudder_deg(t, state) -> delta (deg)`; `external(t, state) -> (X, Y, N)`.
+    """RK4 in time (solver.ship.kernels, in-plane: heave and pitch held), the rudder and
+    the external loads held over each step. `rudder_deg(t, state) -> delta (deg)`;
+    `external(t, state) -> (X, Y, N)`, both at the step's start.
 
     Returns a dict of arrays: t, x0, y0 (earth, MMG axes: x0 north-like along the approach,
     y0 to starboard), psi (rad, positive to starboard), u, v_m, r, delta_deg, thrust.
     """
     steps = int(round(duration_s / dt))
-    out = {k: np.empty(steps + 1) for k in ("t", "x0", "y0", "psi", "u", "v_m", "r", "delta_deg", "thrust")}
+    stepper = kernels.ShipStepper(ship.hull, kernels.vertical_struct(False))
+    path = np.empty((steps + 1, 6))
+    delta_deg = np.empty(steps + 1)
     state = np.array([0.0, 0.0, 0.0, u0, 0.0, 0.0])   # x0, y0, psi, u, v_m, r
-
-    def rhs(t, s):
-        x0, y0, psi, u, v_m, r = s
-        delta = math.radians(rudder_deg(t, s))
-        X, Y, N, _ = forces(ship, u, v_m, r, delta, n_rps)
-        if external is not None:
-            ex, ey, en = external(t, s)
-            X, Y, N = X + ex, Y + ey, N + en
-        du, dv, dr = accelerations(ship, u, v_m, r, X, Y, N)
-        return np.array([u * math.cos(psi) - v_m * math.sin(psi),
-                         u * math.sin(psi) + v_m * math.cos(psi), r, du, dv, dr])
-
+    body = np.zeros((1, 10))
+    mirror = np.array([1.0, -1.0, -1.0, 1.0, -1.0, -1.0])   # MMG axes <-> body axes (y to port)
     for k in range(steps + 1):
         t = k * dt
-        delta = rudder_deg(t, state)
-        _, _, _, thrust = forces(ship, state[3], state[4], state[5], math.radians(delta), n_rps)
-        for name, value in zip(("x0", "y0", "psi", "u", "v_m", "r"), state):
-            out[name][k] = value
-        out["t"][k], out["delta_deg"][k], out["thrust"][k] = t, delta, thrust
+        path[k], delta_deg[k] = state, rudder_deg(t, state)
         if k == steps:
             break
-        k1 = rhs(t, state)
-        k2 = rhs(t + dt / 2, state + dt / 2 * k1)
-        k3 = rhs(t + dt / 2, state + dt / 2 * k2)
-        k4 = rhs(t + dt, state + dt * k3)
-        state = state + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        ex, ey, en = external(t, state) if external is not None else (0.0, 0.0, 0.0)
+        body[0, :6] = state * mirror
+        body = stepper.step(body, dt, math.radians(delta_deg[k]),
+                            n_rps, (ex, -ey, 0.0, 0.0, 0.0, -en))
+        state = body[0, :6] * mirror
+    thrust = loads(ship, path[:, 3], path[:, 4], path[:, 5], np.radians(delta_deg), n_rps)["thrust"]
+    out = {name: path[:, i] for i, name in enumerate(("x0", "y0", "psi", "u", "v_m", "r"))}
+    out.update(t=np.arange(steps + 1) * dt, delta_deg=delta_deg, thrust=thrust)
     return out
 
 

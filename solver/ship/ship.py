@@ -28,12 +28,14 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
 from ..constants import GRAVITY_M_S2
+from . import kernels
 from .hydrostatics import Hydrostatics
-from .mmg import MMGShip, accelerations, loads
+from .mmg import MMGShip, loads
 
 STATE = ("x0", "y0", "heading", "u", "v", "r", "heave", "heave_rate", "pitch", "pitch_rate")
 
@@ -97,47 +99,35 @@ class Ship:
         b55 = 2.0 * self.vertical_damping_ratio * math.sqrt(c55 * m55)
         return m33, b33, c33, m55, b55, c55
 
-    # --- loads
-    def loads(self, s: ShipState, rudder_deg: float, rps: float | None = None) -> dict:
-        """MMG loads at the state, in body axes (y to port, moments CCW)."""
+    # --- loads and motion: solver.ship.kernels (the one implementation; RK4 on the CPU,
+    # every ship of a batch in one launch)
+    def loads(self, s, rudder_deg, rps: float | None = None) -> dict:
+        """MMG loads at the state (a ShipState or state array), or at each of an array of
+        states, in body axes (y to port, moments CCW)."""
+        a = s.array() if isinstance(s, ShipState) else np.asarray(s, float)
         n = self.rps if rps is None else rps
-        f = loads(self.mmg, s.u, -s.v, -s.r, math.radians(rudder_deg), n)
+        f = loads(self.mmg, a[..., 3], -a[..., 4], -a[..., 5], np.radians(rudder_deg), n)
+        if a.ndim == 1 and np.ndim(rudder_deg) == 0:
+            f = {k: float(v) for k, v in f.items()}
         return {
             "thrust": f["thrust"], "torque": f["torque"], "advance_speed": f["u_p"],
-            "rudder_force_x": f["x_r"], "rudder_force_y": -f["y_r"], "rudder_force_z": 0.0,
+            "rudder_force_x": f["x_r"], "rudder_force_y": -f["y_r"], "rudder_force_z": 0.0 * f["x_r"],
             "rudder_normal_force": f["f_n"],
             "surge_force": f["x_h"] + f["x_p"] + f["x_r"],
             "sway_force": -(f["y_h"] + f["y_r"]), "yaw_moment": -(f["n_h"] + f["n_r"]),
         }
 
-    def derivatives(self, s: np.ndarray, rudder_deg: float, external, rps=None) -> np.ndarray:
-        """d/dt of the state array. `external`: (F_x, F_y, F_z, M_x, M_y, M_z), body axes,
-        moments about midship on the waterline."""
-        st = ShipState.from_array(s)
-        f = self.loads(st, rudder_deg, rps)
-        fx, fy, fz, _mx, my, mz = external
-        du, dv_m, dr_m = accelerations(self.mmg, st.u, -st.v, -st.r, f["surge_force"] + fx,
-                                       -(f["sway_force"] + fy), -(f["yaw_moment"] + mz))
-        c, sn = math.cos(st.heading), math.sin(st.heading)
-        out = np.zeros(len(STATE))
-        out[0] = st.u * c - st.v * sn
-        out[1] = st.u * sn + st.v * c
-        out[2] = st.r
-        out[3], out[4], out[5] = du, -dv_m, -dr_m
-        if self.vertical_free:
-            m33, b33, c33, m55, b55, c55 = self.vertical_constants_cached
-            if self.hull_pressure is not None:
-                dz, dm = self.hull_pressure.loads(st.u, st.v, st.r)
-                fz, my = fz + dz, my + dm
-            m_theta = my + self.x_flotation_m * fz      # moved from midship to the flotation centre
-            out[6] = st.heave_rate
-            out[7] = (fz - b33 * st.heave_rate - c33 * st.heave) / m33
-            out[8] = st.pitch_rate
-            out[9] = (m_theta - b55 * st.pitch_rate - c55 * st.pitch) / m55
-        return out
-
     def __post_init__(self):
         self.vertical_constants_cached = self.vertical_constants()
+
+    @cached_property
+    def stepper(self) -> kernels.ShipStepper:
+        """The RK4 kernel's host side for this ship (made at first use)."""
+        hp = self.hull_pressure
+        vertical = kernels.vertical_struct(
+            self.vertical_free, self.vertical_constants_cached, self.x_flotation_m,
+            hp.vertical_n if hp is not None else None, hp.trim_n_m if hp is not None else None)
+        return kernels.ShipStepper(self.mmg.hull, vertical)
 
     def settle(self, s: np.ndarray) -> np.ndarray:
         """The state with heave and pitch at rest under the hull pressure of its motion (the
@@ -152,13 +142,15 @@ class Ship:
         out[7] = out[9] = 0.0
         return out
 
-    def step(self, s: np.ndarray, dt: float, rudder_deg: float, external, rps=None) -> np.ndarray:
-        """One RK4 step with the rudder and external loads held over it."""
-        k1 = self.derivatives(s, rudder_deg, external, rps)
-        k2 = self.derivatives(s + 0.5 * dt * k1, rudder_deg, external, rps)
-        k3 = self.derivatives(s + 0.5 * dt * k2, rudder_deg, external, rps)
-        k4 = self.derivatives(s + dt * k3, rudder_deg, external, rps)
-        return s + dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+    def step(self, s: np.ndarray, dt: float, rudder_deg, external, rps=None) -> np.ndarray:
+        """One RK4 step of the state (10,), or of each of the states (ships, 10), with the
+        rudder (deg; one, or one a ship) and the external loads (F_x, F_y, F_z, M_x, M_y,
+        M_z; body axes, moments about midship on the waterline; (6,) or (ships, 6)) held
+        over it."""
+        s = np.asarray(s, float)
+        n = self.rps if rps is None else rps
+        new = self.stepper.step(np.atleast_2d(s), dt, np.radians(rudder_deg), n, external)
+        return new.reshape(s.shape)
 
     # --- pose of the hull mesh
     def midship_heave_m(self, s: ShipState) -> float:

@@ -115,6 +115,44 @@ def test_heave_and_pitch_settle_on_their_hydrostatic_springs(ship):
     assert s[8] == pytest.approx(moment / (ship.rho_kg_m3 * GRAVITY_M_S2 * h.volume_m3 * gm_l), rel=1e-6)
 
 
+def ship_batch(n: int = 6, seed: int = 3):
+    """n turning states with their rudders (deg) and ice loads, all different."""
+    rng = np.random.default_rng(seed)
+    states = np.zeros((n, 10))
+    states[:, 0:3] = rng.uniform(-5.0, 5.0, (n, 3))
+    states[:, 3] = rng.uniform(0.6, 1.3, n)
+    states[:, 4:6] = rng.uniform(-0.1, 0.1, (n, 2))
+    states[:, 6:10] = rng.uniform(-1e-3, 1e-3, (n, 4))
+    return states, rng.uniform(-35.0, 35.0, n), rng.uniform(-50.0, 50.0, (n, 6))
+
+
+def test_ships_stepped_together_are_each_the_ship_stepped_alone(ship):
+    """One kernel launch steps every ship of a batch (solver.ship.kernels): each row is bit
+    for bit the same ship stepped alone, and a batch's rows do not mix."""
+    states, rudders, ice = ship_batch()
+    together = ship.step(states, 0.01, rudders, ice)
+    for k in range(len(states)):
+        alone = ship.step(states[k], 0.01, rudders[k], ice[k])
+        assert np.array_equal(together[k], alone), k
+    assert np.array_equal(ship.step(states[::-1], 0.01, rudders[::-1], ice[::-1]), together[::-1])
+    assert len({tuple(row) for row in together}) == len(states)
+
+
+@pytest.mark.skipif(not __import__("warp").is_cuda_available(), reason="needs a CUDA GPU")
+def test_the_ship_kernel_gives_the_cpus_steps_on_cuda(ship):
+    """The same implementation on both devices: a batch stepped 200 times on CUDA follows
+    the CPU's within rounding (1e-9 relative; the devices' libm differ in the last bits)."""
+    from solver.ship.kernels import ShipStepper
+
+    states, rudders, ice = ship_batch()
+    cpu, cuda = states.copy(), states.copy()
+    on_cuda = ShipStepper(ship.stepper.hull, ship.stepper.vertical, "cuda:0")
+    for _ in range(200):
+        cpu = ship.stepper.step(cpu, 0.01, np.radians(rudders), ship.rps, ice)
+        cuda = on_cuda.step(cuda, 0.01, np.radians(rudders), ship.rps, ice)
+    assert np.allclose(cuda, cpu, rtol=1e-9, atol=1e-12)
+
+
 def test_a_user_mesh_replaces_the_hull(paper, tmp_path):
     """A box hull from an OBJ file: its own volume and waterplane, exactly. Lpp is 5 % longer
     than the box, so that C_B = 0.952 lies where the MMG estimate is defined (a box of
