@@ -29,7 +29,7 @@ from .flow import FlowModel
 from .io import write_netcdf
 from .provenance import provenance_attrs
 from .ship.build import flow_panel_mesh, ship_from_case
-from .ship.manoeuvre import Manoeuvre, step_ship
+from .ship.manoeuvre import Manoeuvre, step_ships
 from .ship.ship import Ship, ShipState
 from .variables import RUN_SERIES as SERIES  # name: (units, long_name)
 from .variables import ZONES
@@ -63,16 +63,19 @@ class Progress:
 
 @dataclass
 class CoupledRun:
-    """A case made ready for the loop (see `build`): the ship, its manoeuvre, the coupling
-    interval (s), the floe DEM and the flow at the floes (None without floes, or without
-    hull flow and slipstream), the far-field freeze's distances (m; None: that rule is off)
-    and the cadences in coupling intervals: samples, floe snapshots, flow updates."""
+    """A case made ready for the loop (see `build`), or the realizations of one case made
+    ready together (`build_batch`): the ship, a manoeuvre a field, the coupling interval
+    (s), the floe DEM (one field a realization; None without floes) and the flow at the
+    floes (None without floes, or without hull flow and slipstream), each field's floes in
+    the DEM, the far-field freeze's distances (m; None: that rule is off) and the cadences
+    in coupling intervals: samples, floe snapshots, flow updates."""
 
     ship: Ship
-    manoeuvre: Manoeuvre
+    manoeuvres: list[Manoeuvre]
     ship_step_s: float
     dem: FloeDEM | None
     flow: FlowModel | None
+    floes: list[slice]
     freeze_behind_m: float | None
     freeze_beyond_m: float | None
     sample_every: int
@@ -84,24 +87,65 @@ class CoupledRun:
         return self.dem.model.device if self.dem is not None else "cpu (no floes: ship equations only)"
 
 
+# What may differ between the cases of one batch: a case's realizations differ in these alone
+REALIZATION_KEYS = ("id", "realization")
+
+
+def check_batch(cases: list[dict]) -> None:
+    """The cases of a batch must be one case's realizations (the same case but for
+    REALIZATION_KEYS), each with ice: a ValueError otherwise."""
+    def shared(case):
+        return json.dumps({k: v for k, v in case.items() if k not in REALIZATION_KEYS}, sort_keys=True)
+
+    if not cases:
+        raise ValueError("a batch needs one case or more")
+    if len(cases) > 1:
+        if any(shared(c) != shared(cases[0]) for c in cases[1:]):
+            raise ValueError("a batch holds the realizations of one case: the cases differ in "
+                             f"more than {', '.join(REALIZATION_KEYS)}")
+        if cases[0].get("ice") is None:
+            raise ValueError("a batch of several cases needs ice (open water has one realization)")
+
+
+def _check_same_floes(ices) -> None:
+    """A batched DEM shares one time step and one neighbour grid (cells of the largest floe):
+    the realizations' floes must come in the same sizes, as a case's fields do."""
+    sizes = [np.unique(np.column_stack([i.n_sides.values, i.circumradius.values,
+                                        i.thickness.values]), axis=0) for i in ices]
+    if any(not np.array_equal(s, sizes[0]) for s in sizes[1:]):
+        raise ValueError("the realizations' floes differ in size: run them one by one")
+
+
 def build(case: dict, ice: xr.Dataset | None, device: str | None = None) -> CoupledRun:
     """The ship, manoeuvre, DEM (floes, channel walls, the hull mesh), flow and freeze of a
     validated case and its ice.nc."""
+    return build_batch([case], [ice], device)
+
+
+def build_batch(cases: list[dict], ices: list, device: str | None = None) -> CoupledRun:
+    """`build` of the realizations of one case (check_batch), their ice fields in one
+    batched DEM, a hull each."""
+    check_batch(cases)
+    case = cases[0]
     ship = ship_from_case(case)
-    man = Manoeuvre(case)
+    mans = [Manoeuvre(c) for c in cases]
     dt_s = case["dem"]["ship_step_s"]
     dem = None
     flow = None
-    has_ice = ice is not None and case.get("ice") is not None and ice.sizes.get("floe", 0) > 0
+    has_ice = (case.get("ice") is not None and all(i is not None for i in ices)
+               and sum(i.sizes.get("floe", 0) for i in ices) > 0)
+    counts = [i.sizes.get("floe", 0) if has_ice else 0 for i in ices]
     if has_ice:
+        if len(ices) > 1:
+            _check_same_floes(ices)
         # its steps split each interval into an even number (the captured graph alternates
         # two contact buffers) of whole long steps; floes at rest, away from the hull and
         # the flow, are skipped
-        dem = dem_from_case(case, ice, device=device, cull=True, mesh_moving=True,
+        dem = dem_from_case(case, list(ices), device=device, cull=True, mesh_moving=True,
                             zone_x_m=ship.lpp_m / 6.0)
         region = case["ice"]["region"]
         if region["kind"] == "channel" and region.get("walls"):
-            # the channel's edges: fixed walls (normals into the channel)
+            # the channel's edges: fixed walls (normals into the channel), in every field
             half, y0 = 0.5 * region["width_m"], region.get("centre_y_m", 0.0)
             dem.bodies.add_plane((0.0, y0 - half, 0.0), (0.0, 1.0, 0.0))
             dem.bodies.add_plane((0.0, y0 + half, 0.0), (0.0, -1.0, 0.0))
@@ -114,9 +158,11 @@ def build(case: dict, ice: xr.Dataset | None, device: str | None = None) -> Coup
             flow = FlowModel(dem.state, pv, pt, case["flow"], prop_at,
                              0.5 * cfg["propeller"]["diameter_m"], ship.rho_kg_m3, ship.lpp_m,
                              free_surface=case["water"]["free_surface"] == "double_body",
-                             floe_radius_m=dem.model.radius)
+                             floe_radius_m=dem.model.radius,
+                             field=dem.model.field if len(ices) > 1 else None)
+    ends = np.cumsum(counts)
     return CoupledRun(
-        ship, man, dt_s, dem, flow,
+        ship, mans, dt_s, dem, flow, [slice(int(e - n), int(e)) for e, n in zip(ends, counts)],
         freeze_behind_m=case["dem"]["freeze_behind_stern_m"] if dem is not None else None,
         freeze_beyond_m=case["dem"]["freeze_beyond_hull_m"] if dem is not None else None,
         sample_every=max(1, int(round(case["output"]["interval_s"] / dt_s))),
@@ -128,13 +174,32 @@ def _no_loads() -> dict:
     return {"ice": np.zeros(6), "zone": np.zeros((6, 3)), "hull_contacts": 0.0, "n": 0}
 
 
-class Recorder:
-    """run.nc's contents as the loop makes them: the SERIES at every sample (the ice loads
-    and hull contacts averaged over the coupling intervals since the one before), the ice
-    force by hull zone (body axes, N) and the floes' snapshots (x, y m; yaw rad)."""
+def floe_stats(dem: FloeDEM, floes: list[slice]) -> list[dict]:
+    """Each field's floe read-outs for a sample: contacts, kinetic energy (J), the
+    dissipation books (J), the deepest overlap (m), floes awake and frozen (each array read
+    from the device once)."""
+    st = dem.state
+    contacts, awake, frozen = st.n_contacts.numpy(), st.awake.numpy(), st.frozen.numpy()
+    depth = st.max_depth.numpy()
+    e = dem.diagnostics.energies()
+    kinetic = dem.diagnostics.kinetic.numpy()
+    return [dict(floe_contacts=float(contacts[f].sum()), floe_kinetic_energy=float(kinetic[f].sum()),
+                 contact_dissipation=e["dissipated_j"],
+                 max_overlap=float(depth[f].max()) if f.stop > f.start else 0.0,
+                 floes_awake=float(awake[f].sum()), floes_frozen=float(frozen[f].sum()))
+            for f in floes]
 
-    def __init__(self, run: CoupledRun):
-        self.run = run
+
+class Recorder:
+    """run.nc's contents as the loop makes them, for field `field` of the run: the SERIES
+    at every sample (the ice loads and hull contacts averaged over the coupling intervals
+    since the one before), the ice force by hull zone (body axes, N) and the floes'
+    snapshots (x, y m; yaw rad)."""
+
+    def __init__(self, run: CoupledRun, field: int = 0):
+        self.run, self.field = run, field
+        self.manoeuvre = run.manoeuvres[field]
+        self.floes = run.floes[field]
         self.series = {k: [] for k in ("time", *SERIES)}
         self.zone_force = []
         self.snapshots = []
@@ -150,8 +215,9 @@ class Recorder:
         self.since_sample["ice"] += ice_wrench
         self.since_sample["n"] += 1
 
-    def sample(self, t: float, ship_state: np.ndarray) -> None:
-        ship, man, dem = self.run.ship, self.run.manoeuvre, self.run.dem
+    def sample(self, t: float, ship_state: np.ndarray, floes: dict | None) -> None:
+        """A sample at t of the ship's state and its field's `floe_stats` (None: no floes)."""
+        ship, man = self.run.ship, self.manoeuvre
         st = ShipState.from_array(ship_state)
         loads = ship.loads(st, man.rudder_deg, ship.rps if man.propelled else 0.0)
         n = max(self.since_sample["n"], 1)
@@ -169,14 +235,8 @@ class Recorder:
             hull_contacts=self.since_sample["hull_contacts"] / n, floe_contacts=0.0,
             floe_kinetic_energy=0.0, contact_dissipation=0.0, max_overlap=0.0, floes_awake=0.0,
             floes_frozen=0.0)
-        if dem is not None:
-            vals["floe_contacts"] = float(dem.state.n_contacts.numpy().sum())
-            e = dem.diagnostics.energies()
-            vals["floe_kinetic_energy"] = e["kinetic_j"]
-            vals["contact_dissipation"] = e["dissipated_j"]
-            vals["max_overlap"] = float(dem.state.max_depth.numpy().max())
-            vals["floes_awake"] = float(dem.state.awake.numpy().sum())
-            vals["floes_frozen"] = float(dem.state.n_frozen())
+        if floes is not None:
+            vals.update(floes)
         for name in SERIES:
             self.series[name].append(vals[name])
         self.zone_force.append(self.since_sample["zone"] / n)
@@ -185,12 +245,11 @@ class Recorder:
     def snapshot(self, t: float) -> None:
         if self.run.dem is None:
             return
-        x = self.run.dem.state.x.numpy()
-        q = self.run.dem.state.q.numpy()
+        x = self.run.dem.state.x.numpy()[self.floes]
+        q = self.run.dem.state.q.numpy()[self.floes]
         yaw = 2.0 * np.arctan2(q[:, 2], q[:, 3])
         self.snapshots.append((x[:, 0].copy(), x[:, 1].copy(), yaw))
         self.snapshot_time.append(t)
-
     def dataset(self, case: dict) -> xr.Dataset:
         """run.nc's Dataset (docs/data-format.md), provenance aside."""
         ship, dem, snaps = self.run.ship, self.run.dem, self.snapshots
@@ -226,84 +285,129 @@ class Recorder:
             lpp_m=float(ship.lpp_m), beam_m=float(ship.mmg.beam_m),
             scale_factor=float(case["ship"]["scale_factor"]),
             water_density_kg_m3=float(ship.rho_kg_m3),
-            n_floes=int(dem.model.n) if dem is not None else 0)
+            n_floes=self.floes.stop - self.floes.start if dem is not None else 0)
         return ds
 
 
-def _ice_interval(run: CoupledRun, st: ShipState, k: int, rudder_deg: float):
-    """One coupling interval of the floes (interval k): the hull mesh put at the ship's pose,
-    the far-field freeze and then the flow updated on their cadence, the DEM's steps. Returns
-    the ice wrench and zone forces in body axes and the hull contacts per step."""
-    ship, man, dem, flow = run.ship, run.manoeuvre, run.dem, run.flow
-    pos, quat = ship.pose(st)
-    rot = quat_matrix(quat)
-    c, s = math.cos(st.heading), math.sin(st.heading)
-    vel = (st.u * c - st.v * s, st.u * s + st.v * c,
-           st.heave_rate + st.pitch_rate * ship.x_flotation_m)
-    omega = rot @ np.array([0.0, st.pitch_rate, 0.0]) + np.array([0.0, 0.0, st.r])
-    dem.bodies.set_mesh_pose(pos, quat, vel, omega)
+def _ice_interval(run: CoupledRun, states: np.ndarray, k: int, rudders: np.ndarray):
+    """One coupling interval of the floes (interval k) with each field's ship at its state
+    (a row of `states`, rudder deg in `rudders`): the hull meshes put at the ships' poses,
+    the far-field freeze and then the flow updated on their cadence, the DEM's steps.
+    Returns each field's ice wrench (F, 6) and zone forces (F, 6, 3) in body axes and hull
+    contacts per step (F,)."""
+    ship, man, dem, flow = run.ship, run.manoeuvres[0], run.dem, run.flow
+    ships = [ShipState.from_array(s) for s in states]
+    poses = [ship.pose(st) for st in ships]
+    rots = [quat_matrix(quat) for _, quat in poses]
+    vel, omega = [], []
+    for st, rot in zip(ships, rots):
+        c, s = math.cos(st.heading), math.sin(st.heading)
+        vel.append((st.u * c - st.v * s, st.u * s + st.v * c,
+                    st.heave_rate + st.pitch_rate * ship.x_flotation_m))
+        omega.append(rot @ np.array([0.0, st.pitch_rate, 0.0]) + np.array([0.0, 0.0, st.r]))
+    dem.bodies.set_mesh_poses([p for p, _ in poses], [q for _, q in poses], vel, omega)
     freezes = run.freeze_behind_m is not None or run.freeze_beyond_m is not None
     if freezes and k % run.flow_every == 0:
         # the far wake (along the course) or the far field (from the hull's waterline
         # rectangle): held still, and let go when the hull comes back
-        dem.stepper.freeze_far_field((st.x0, st.y0), st.heading, 0.5 * ship.lpp_m,
-                                     0.5 * ship.mmg.beam_m, run.freeze_behind_m, run.freeze_beyond_m)
+        dem.stepper.freeze_far_field([(st.x0, st.y0) for st in ships], [st.heading for st in ships],
+                                     0.5 * ship.lpp_m, 0.5 * ship.mmg.beam_m,
+                                     run.freeze_behind_m, run.freeze_beyond_m)
     if flow is not None and k % run.flow_every == 0:
         # after the freeze, on its cadence: the floes frozen now stay so until the next
         # update, and their water is not read (the flow skips them; let go, they get it)
-        loads = ship.loads(st, rudder_deg, ship.rps if man.propelled else 0.0)
-        flow.update(pos, st.heading, st.u, st.v, st.r,
-                    loads["thrust"] if man.propelled else 0.0, loads["advance_speed"],
-                    dem.state.frozen if freezes else None)
+        loads = ship.loads(states, rudders, ship.rps if man.propelled else 0.0)
+        thrust = loads["thrust"] if man.propelled else np.zeros(len(ships))
+        flow.update([p for p, _ in poses], [st.heading for st in ships], [st.u for st in ships],
+                    [st.v for st in ships], [st.r for st in ships], thrust,
+                    loads["advance_speed"], dem.state.frozen if freezes else None)
     n_sub = dem.stepper.steps_per_interval
     dem.stepper.run(n_sub, graph_steps=n_sub)
-    load = dem.bodies.take_mesh_load(dem.state.steps)
-    wrench = np.concatenate([rot.T @ load["force"], rot.T @ load["torque"]])
-    return wrench, np.array([rot.T @ z for z in load["zone_force"]]), load["contacts"]
+    load = dem.bodies.take_mesh_loads(dem.state.steps)
+    wrench = np.array([np.concatenate([rot.T @ f, rot.T @ m])
+                       for rot, f, m in zip(rots, load["force"], load["torque"])])
+    zones = np.array([[rot.T @ z for z in zf] for rot, zf in zip(rots, load["zone_force"])])
+    return wrench, zones, load["contacts"]
 
 
 def simulate_case(case: dict, ice: xr.Dataset | None, out_path=None, device: str | None = None,
                   progress_stream=sys.stderr) -> xr.Dataset:
     """Run a validated case (with its ice.nc, or None in open water) to its manoeuvre's end;
     returns run.nc's Dataset, written to `out_path` where given."""
+    return simulate_batch([case], [ice], [out_path], device, progress_stream)[0]
+
+
+def simulate_batch(cases: list[dict], ices: list, out_paths=None, device: str | None = None,
+                   progress_stream=sys.stderr) -> list[xr.Dataset]:
+    """Run the realizations of one case together (check_batch): their ice fields as one
+    batched DEM, one launch stepping every field with its own hull, and the ships stepped
+    together. Realization k's run.nc is bit for bit the one `simulate_case` gives it alone
+    on the same device. A field whose manoeuvre has ended records no more; the batch runs
+    until the last one ends. Returns the Datasets, written to `out_paths` where given."""
     wall0 = time.perf_counter()
-    run = build(case, ice, device)
-    man, dem = run.manoeuvre, run.dem
-    rec = Recorder(run)
-    progress = Progress(case["id"], man.duration_s, case["output"]["progress_interval_s"],
-                        progress_stream)
-    state = run.ship.settle(man.initial_state())   # at its steady sinkage, if it has one
-    wrench = np.zeros(6)
+    run = build_batch(cases, ices, device)
+    mans, dem, ship = run.manoeuvres, run.dem, run.ship
+    recs = [Recorder(run, f) for f in range(len(cases))]
+    label = cases[0]["id"] if len(cases) == 1 else f"{cases[0]['id']} .. {cases[-1]['id']}"
+    progress = Progress(label, max(m.duration_s for m in mans),
+                        cases[0]["output"]["progress_interval_s"], progress_stream)
+    # at their steady sinkage, if they have one
+    states = np.array([ship.settle(m.initial_state()) for m in mans])
+    wrench = np.zeros((len(cases), 6))
+    rudders = np.zeros(len(cases))
     t, k = 0.0, 0
-    rudder = 0.0
-    rec.sample(t, state)
-    rec.snapshot(t)
-    while not man.finished(t, state):
+    stats = floe_stats(dem, run.floes) if dem is not None else [None] * len(cases)
+    for rec, state, floes in zip(recs, states, stats):
+        rec.sample(t, state, floes)
+        rec.snapshot(t)
+    ended = [m.finished(t, s) for m, s in zip(mans, states)]
+    ends = [t] * len(cases)
+    while not all(ended):
+        going = [f for f, e in enumerate(ended) if not e]
         if dem is not None:
-            wrench, zone_force, contacts = _ice_interval(run, ShipState.from_array(state), k, rudder)
-            rec.add_hull_load(zone_force, contacts)
-        rec.add_interval(wrench)
-        state, rudder = step_ship(run.ship, man, t, state, run.ship_step_s, external=tuple(wrench))
+            wrench, zone_force, contacts = _ice_interval(run, states, k, rudders)
+            for f in going:
+                recs[f].add_hull_load(zone_force[f], contacts[f])
+        for f in going:
+            recs[f].add_interval(wrench[f])
+        stepped, stepped_rudders = step_ships(ship, mans, t, states, run.ship_step_s, wrench)
+        for f in going:     # an ended ship stays where it ended
+            states[f], rudders[f] = stepped[f], stepped_rudders[f]
         k += 1
         t = k * run.ship_step_s
         if k % run.sample_every == 0:
-            rec.sample(t, state)
+            stats = floe_stats(dem, run.floes) if dem is not None else stats
+            for f in going:
+                recs[f].sample(t, states[f], stats[f])
             if dem is not None:
                 dem.diagnostics.check(dem.stepper.dt,
-                                      max_depth_fraction=case["dem"]["max_overlap_fraction"])
+                                      max_depth_fraction=cases[0]["dem"]["max_overlap_fraction"],
+                                      fields=[(run.floes[f], cases[f]["id"]) for f in going]
+                                      if len(cases) > 1 else None)
         if k % run.snapshot_every == 0:
-            rec.snapshot(t)
+            for f in going:
+                recs[f].snapshot(t)
+        for f in going:
+            if mans[f].finished(t, states[f]):
+                ended[f], ends[f] = True, t
+                if recs[f].since_sample["n"]:
+                    stats = floe_stats(dem, run.floes) if dem is not None else stats
+                    recs[f].sample(t, states[f], stats[f])
         progress(t)
-    if rec.since_sample["n"]:
-        rec.sample(t, state)
     progress(t, force=True)
     wall = time.perf_counter() - wall0
-    ds = rec.dataset(case)
-    ds.attrs.update(provenance_attrs(run.device_name, wall))
-    ds.attrs["provenance_real_time_factor"] = float(t / wall) if wall > 0 else math.nan
-    if out_path is not None:
-        write_netcdf(ds, out_path)
-    return ds
+    out = []
+    for f, (case, rec) in enumerate(zip(cases, recs)):
+        ds = rec.dataset(case)
+        ds.attrs.update(provenance_attrs(run.device_name, wall))
+        ds.attrs["provenance_real_time_factor"] = float(ends[f] / wall) if wall > 0 else math.nan
+        if len(cases) > 1:
+            ds.attrs["provenance_batch"] = json.dumps([c["id"] for c in cases])
+        path = out_paths[f] if out_paths is not None else None
+        if path is not None:
+            write_netcdf(ds, path)
+        out.append(ds)
+    return out
 
 
 def _waterline(ship) -> np.ndarray:

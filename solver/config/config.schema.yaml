@@ -17,6 +17,15 @@ properties:
   realizations:
     $ref: "#/$defs/realizations"
     default: 1
+  batch_realizations:
+    enum: [auto, always, never]
+    default: auto
+    description: >
+      How the workflow runs a case's realizations: `always` as one simulate job stepping
+      all their fields together (one batched DEM, one process; each run.nc bit for bit the
+      realization run alone on the same device), `never` as one job each, `auto` batched
+      where the simulate jobs run on a GPU and one job each on the CPU (where 2 cores run
+      2 fields side by side). Not part of any case: it changes no result.
   base:
     $ref: "#/$defs/case"
     description: The complete default case; every other case overrides parts of it.

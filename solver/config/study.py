@@ -37,6 +37,8 @@ class Study:
     cases: dict[str, dict]          # case id (<id>-r<k> for realization k of N > 1) -> full case
     groups: dict[str, list[str]]    # "cases" (the named cases), then each sweep's name -> its case ids
     config: dict = field(repr=False)  # the study config as written, with defaults
+    # a case of N > 1 ice fields (its id before -r<k>) -> its realizations' ids, in order
+    ensembles: dict[str, list[str]] = field(default_factory=dict)
 
 
 def merge(base: dict, *overrides: dict) -> dict:
@@ -154,12 +156,12 @@ def _realizations(case_id: str, case: dict, n: int, where: str) -> list[tuple[st
     return [(f"{case_id}-r{k}", {"realization": k}) for k in range(n)]
 
 
-def expand(config: dict) -> tuple[dict[str, dict], dict[str, list[str]]]:
+def expand(config: dict, ensembles: dict | None = None) -> tuple[dict[str, dict], dict[str, list[str]]]:
     """All cases of a validated study config, by id, in the order written (a case's
     realizations in turn), and the ids each part of the study made: "cases" for the named
     cases, then each sweep by its name (the `base` case that a study of neither makes is in
     no group). Named cases and sweeps take the study's `realizations` unless they give their
-    own."""
+    own. `ensembles`, where given, gets each case of several realizations: its id -> theirs."""
     base = config["base"]
     study_n = config.get("realizations", 1)
     cases: dict[str, dict] = {}
@@ -168,7 +170,10 @@ def expand(config: dict) -> tuple[dict[str, dict], dict[str, list[str]]]:
     def add(case_id: str, overrides: list[dict], where: str, label: str | None = None,
             group: str | None = None, n_realizations: int = 1):
         merged = merge(base, *overrides)
-        for member_id, realization in _realizations(case_id, merged, n_realizations, where):
+        members = _realizations(case_id, merged, n_realizations, where)
+        if len(members) > 1 and ensembles is not None:
+            ensembles[case_id] = [member_id for member_id, _ in members]
+        for member_id, realization in members:
             if member_id in cases:
                 raise CaseError(where, f"case id {member_id!r} is used twice; case ids must be unique")
             case = merge(merged, {"id": member_id}, realization)
@@ -217,10 +222,12 @@ def study_from_config(config: dict) -> Study:
     config = copy.deepcopy(config)
     validate(config, study_schema())
     # Study-level defaults only; cases get theirs when expanded.
-    config.setdefault("realizations", study_schema()["properties"]["realizations"]["default"])
-    cases, groups = expand(config)
+    for key in ("realizations", "batch_realizations"):
+        config.setdefault(key, study_schema()["properties"][key]["default"])
+    ensembles: dict[str, list[str]] = {}
+    cases, groups = expand(config, ensembles)
     return Study(name=config["study"], realizations=config["realizations"], cases=cases,
-                 groups=groups, config=config)
+                 groups=groups, config=config, ensembles=ensembles)
 
 
 def load_study(path: str | Path) -> Study:

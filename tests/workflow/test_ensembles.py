@@ -3,6 +3,7 @@ the study config, makes one job and one folder per realization."""
 
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -53,11 +54,8 @@ def test_command_line_realizations_without_a_configfile_override_the_paper_study
     assert len(ids) == 7 + 11 * 2
 
 
-@pytest.mark.slow
-def test_two_realizations_give_two_fields_and_a_realization_dimension(tmp_path):
-    """A two-turn quick study (R 15 and 35 deg, and V2) with realizations=2 on the command
-    line, run to summary.nc: two fields per ice case, the same field at one realization across
-    the rudder sweep, and a summary with a `realization` dimension of 2."""
+def ens_config(tmp_path) -> Path:
+    """A two-turn quick study (R 15 and 35 deg, and V2) of 4 s turns, as a file."""
     config = yaml.safe_load(QUICK.read_text())
     config["study"] = "ens"
     config["cases"] = {"V2": config["cases"]["V2"]}
@@ -65,10 +63,26 @@ def test_two_realizations_give_two_fields_and_a_realization_dimension(tmp_path):
     config["base"]["manoeuvre"].update(duration_s=4, rudder_start_s=1)   # a smoke test: 4 s
     study_file = tmp_path / "ens.yaml"
     study_file.write_text(yaml.safe_dump(config))
-    work = tmp_path / "work"
-    proc = run_snakemake(work, study_file, "results/ens/summary.nc", "--config", "realizations=2")
+    return study_file
+
+
+@pytest.fixture(scope="module")
+def ens_run(tmp_path_factory):
+    """That study with realizations=2 on the command line, run to summary.nc a job a
+    realization (as on the CPU): its results folder."""
+    tmp = tmp_path_factory.mktemp("ens")
+    work = tmp / "work"
+    proc = run_snakemake(work, ens_config(tmp), "results/ens/summary.nc", "--config",
+                         "realizations=2", "batch_realizations=never")
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
-    results = work / "results" / "ens"
+    return work / "results" / "ens"
+
+
+@pytest.mark.slow
+def test_two_realizations_give_two_fields_and_a_realization_dimension(ens_run):
+    """Two fields per ice case, the same field at one realization across the rudder sweep,
+    and a summary with a `realization` dimension of 2."""
+    results = ens_run
     assert sorted(p.name for p in results.iterdir() if (p / "ice.nc").exists()) == \
         ["V2", "rudder-15deg-r0", "rudder-15deg-r1", "rudder-35deg-r0", "rudder-35deg-r1"]
 
@@ -90,3 +104,36 @@ def test_two_realizations_give_two_fields_and_a_realization_dimension(tmp_path):
     members = {tuple(str(v) for v in row) for row in summary["case_id"].values}
     assert members == {("V2", ""), ("rudder-15deg-r0", "rudder-15deg-r1"),
                        ("rudder-35deg-r0", "rudder-35deg-r1")}
+
+
+def test_batch_realizations_plans_one_job_per_case_of_several_fields(tmp_path):
+    """batch_realizations=always: a simulate job for each ensemble, writing its
+    realizations' run.nc; open water (one field) keeps its own job."""
+    proc = run_snakemake(tmp_path, QUICK, "--dry-run", "--config", "realizations=2",
+                         "batch_realizations=always")
+    assert proc.returncode == 0, proc.stderr
+    assert planned(proc, "simulate") == ["V2"]
+    batches = sorted({line.strip()[5:-1] for line in proc.stdout.splitlines()
+                      if line.strip().startswith("rule simulate_batch_")})
+    assert "simulate_batch_rudder_35deg" in batches and "simulate_batch_V1" in batches
+    assert len(batches) == len(load_study(QUICK).cases) - 1      # every ice case, V2 aside
+    assert planned(proc, "metrics") == planned(proc, "inject")   # every realization's metrics
+
+
+@pytest.mark.slow
+def test_a_batched_study_gives_each_realization_its_run_alone(ens_run, tmp_path):
+    """The same study with batch_realizations=always: each run.nc is bit for bit the one of
+    the job-a-realization run (on the same CPU), and so is the summary."""
+    work = tmp_path / "work"
+    proc = run_snakemake(work, ens_config(tmp_path), "results/ens/summary.nc", "--config",
+                         "realizations=2", "batch_realizations=always")
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    assert "simulate_batch_rudder_35deg" in proc.stderr
+    batched = work / "results" / "ens"
+    for cid in ("rudder-15deg-r0", "rudder-15deg-r1", "rudder-35deg-r0", "rudder-35deg-r1"):
+        a, b = xr.load_dataset(ens_run / cid / "run.nc"), xr.load_dataset(batched / cid / "run.nc")
+        for ds in (a, b):   # what differs between two runs: their wall time, batch, revision
+            ds.attrs = {k: v for k, v in ds.attrs.items() if not k.startswith("provenance_")}
+        xr.testing.assert_identical(a, b)
+        assert cid in xr.open_dataset(batched / cid / "run.nc").attrs["provenance_batch"]
+    assert (batched / "summary.csv").read_text() == (ens_run / "summary.csv").read_text()

@@ -44,11 +44,15 @@ def ice_params(wildcards):
     return canonical({"id": case["id"], "realization": case["realization"], "ice": case["ice"]})
 
 
-def run_params(wildcards):
+def run_params_of(case_id):
     """The whole case but its free text: any physics change reruns `simulate`."""
-    case = dict(CASES[wildcards.case])
+    case = dict(CASES[case_id])
     case.pop("description", None)
     return canonical(case)
+
+
+def run_params(wildcards):
+    return run_params_of(wildcards.case)
 
 
 def work_priority(wildcards):
@@ -57,6 +61,13 @@ def work_priority(wildcards):
     from solver.schedule import work_estimate
 
     return round(10 * math.log10(1.0 + work_estimate(CASES[wildcards.case])))
+
+
+def batch_priority(members):
+    """`work_priority` of a batch: its realizations' work together."""
+    from solver.schedule import work_estimate
+
+    return round(10 * math.log10(1.0 + sum(work_estimate(CASES[m]) for m in members)))
 
 
 def openwater_run(wildcards):
@@ -81,3 +92,25 @@ SWEPT = sorted(
 # profiles offer 1): jobs run one at a time on it. Without one, simulate jobs run side by
 # side on the CPU cores.
 GPU_PER_SIMULATE = 1 if shutil.which("nvidia-smi") else 0
+
+
+def batched_ensembles():
+    """The cases whose realizations run as one simulate job (study key batch_realizations:
+    auto batches them where the simulate jobs have a GPU): base id -> realization ids."""
+    from solver.simulate import check_batch
+
+    mode = STUDY.config["batch_realizations"]
+    if mode == "never" or (mode == "auto" and not GPU_PER_SIMULATE):
+        return {}
+    out = {}
+    for base_id, members in STUDY.ensembles.items():
+        try:
+            check_batch([CASES[m] for m in members])
+        except ValueError:
+            continue   # not one case's fields (cannot happen for an expanded study): one job each
+        out[base_id] = members
+    return out
+
+
+BATCHES = batched_ensembles()
+SIMULATED_ALONE = [c for c in CASES if not any(c in m for m in BATCHES.values())]

@@ -11,6 +11,9 @@ rule warm_kernels:
 
 rule simulate:
     """Run the case's manoeuvre with the coupled solver (run.nc)."""
+    wildcard_constraints:
+        # the cases not run in a batch (below); a pattern that matches nothing where all are
+        case="|".join(map(re.escape, SIMULATED_ALONE)) or "(?!)",
     input:
         ice="results/{study}/{case}/ice.nc",
         warm="results/{study}/.warp-kernels-warm",
@@ -29,6 +32,33 @@ rule simulate:
         case=run_params,
     script:
         "../scripts/simulate.py"
+
+
+# The realizations of a case as one job (batch_realizations): one process steps their
+# fields together (solver.simulate.simulate_batch) and writes each one's run.nc.
+for base_id, members in BATCHES.items():
+
+    rule:
+        name:
+            f"simulate_batch_{re.sub(r'[^A-Za-z0-9_]', '_', base_id)}"
+        input:
+            ice=[f"{case_dir(m)}/ice.nc" for m in members],
+            warm=f"results/{STUDY_NAME}/.warp-kernels-warm",
+        output:
+            [f"{case_dir(m)}/run.nc" for m in members],
+        log:
+            f"results/{STUDY_NAME}/logs/simulate/{base_id}.batch.log",
+        benchmark:
+            f"results/{STUDY_NAME}/benchmarks/simulate/{base_id}.batch.tsv"
+        priority: batch_priority(members)
+        resources:
+            gpu=GPU_PER_SIMULATE,
+            runtime=60,
+            mem_mb=4000,
+        params:
+            cases=[run_params_of(m) for m in members],
+        script:
+            "../scripts/simulate_batch.py"
 
 
 rule metrics:
