@@ -159,7 +159,8 @@ def build_batch(cases: list[dict], ices: list, device: str | None = None) -> Cou
                              0.5 * cfg["propeller"]["diameter_m"], ship.rho_kg_m3, ship.lpp_m,
                              free_surface=case["water"]["free_surface"] == "double_body",
                              floe_radius_m=dem.model.radius,
-                             field=dem.model.field if len(ices) > 1 else None)
+                             field=dem.model.field if len(ices) > 1 else None,
+                             n_fields=len(ices))
     ends = np.cumsum(counts)
     return CoupledRun(
         ship, mans, dt_s, dem, flow, [slice(int(e - n), int(e)) for e, n in zip(ends, counts)],

@@ -68,14 +68,17 @@ class FlowModel:
 
     def __init__(self, floes, body_vertices, body_triangles, flow_cfg: dict, propeller_at_m,
                  propeller_radius_m: float, rho: float, lpp_m: float, free_surface: bool = False,
-                 floe_radius_m=None, g_m_s2: float | None = None, field=None):
+                 floe_radius_m=None, g_m_s2: float | None = None, field=None, n_fields: int = 1):
         choose_atomics()
         self.floes = floes
-        # `field` (device int32 array, one index a floe; None: every floe in field 0): the
-        # ice fields of a batched DEM, each with a ship of its own (`update` takes one row
-        # a field)
+        # `field` (device int32 array, one index a floe, below n_fields; None: every floe in
+        # field 0): the ice fields of a batched DEM, each with a ship of its own (`update`
+        # takes one row a field)
         self.field = field
-        self.n_fields = 1 if field is None else int(field.numpy().max()) + 1 if field.shape[0] else 1
+        self.n_fields = n_fields
+        if field is None and n_fields != 1:
+            raise ValueError(f"flow: {n_fields} fields need each floe's `field`")
+        self._ships = {}    # the update's device rows of the ships, kept (allocated once)
         self.cfg = flow_cfg
         self.panels = HullPanels(body_vertices, body_triangles) if flow_cfg["hull_flow"] else None
         self.tree = (PanelTree(self.panels.centres, cores_m=self.panels.cores_m)
@@ -119,16 +122,23 @@ class FlowModel:
                           [self.panels.strengths(s["u"], s["v"], s["r"]) for s in ships])
         jets = [far_wake(s["thrust"], s["advance"], self.radius, self.rho) if self.cfg["slipstream"]
                 else (0.0, self.radius) for s in ships]
-        ship_x = wp.array([s["position"] for s in ships], dtype=wp.vec3d, device=d)
-        ship_jet = wp.array([(s["heading"], dv, r_inf) for s, (dv, r_inf) in zip(ships, jets)],
-                            dtype=wp.vec3d, device=d)
+        ship_x = self._ship_rows("x", wp.vec3d, [s["position"] for s in ships])
+        ship_jet = self._ship_rows("jet", wp.vec3d,
+                                   [(s["heading"], dv, r_inf) for s, (dv, r_inf) in zip(ships, jets)])
         wp.launch(floe_flow, dim=n, device=d, inputs=[
             self.floes.x, self.field, self.arrays, ship_x, ship_jet, wp.float64(self.cutoff),
             wp.vec3d(*map(float, self.prop_at)), wp.float64(self.radius),
             wp.float64(self.cfg["jet_spreading_rate"]), frozen, self.floes.water_velocity])
         if self.surface is not None:
-            self.surface.update(ship_x, wp.array([(s["heading"], s["u"], s["v"], s["r"]) for s in ships],
-                                                 dtype=wp.vec4d, device=d), self.field, frozen)
+            self.surface.update(ship_x, self._ship_rows("motion", wp.vec4d, [
+                (s["heading"], s["u"], s["v"], s["r"]) for s in ships]), self.field, frozen)
+
+    def _ship_rows(self, name: str, dtype, rows) -> wp.array:
+        """The device array `name` of one row a field, set to `rows` (made at first use)."""
+        if name not in self._ships:
+            self._ships[name] = wp.zeros(self.n_fields, dtype=dtype, device=self.floes.device)
+        self._ships[name].assign(np.asarray(rows, float))
+        return self._ships[name]
 
 
 def ship_rows(n_fields: int, **values) -> list[dict]:

@@ -190,7 +190,7 @@ def test_each_field_of_a_batch_gets_the_water_of_its_own_ship():
         floes = floes_at(pts, 0.1)
         flow = FlowModel(floes, pv, pt, dict(cfg["flow"], slipstream=True), (-3.5, 0.0, -0.3), 0.122,
                          997.0, cfg["ship"]["lpp_m"], free_surface=True, floe_radius_m=0.1,
-                         field=field_array)
+                         field=field_array, n_fields=len(ships) if field_array is not None else 1)
         return floes, flow
 
     floes, flow = model(wp.array(field.astype(np.int32), dtype=wp.int32, device="cpu"))
