@@ -66,10 +66,10 @@ def main() -> None:
         path = folder / f"{case['id']}.nc"
         ices.append(xr.load_dataset(path) if path.exists() else inject_case(copy.deepcopy(case), path))
     quiet = open(os.devnull, "w")
-    warm = copy.deepcopy(cases[0])
-    warm["manoeuvre"]["duration_s"] = 0.1
-    simulate_batch([warm, copy.deepcopy(cases[1])] if len(cases) > 1 else [warm],
-                   ices[:2], device=args.device, progress_stream=quiet)
+    warm = [copy.deepcopy(c) for c in cases[:2]]
+    for c in warm:
+        c["manoeuvre"]["duration_s"] = 0.1
+    simulate_batch(warm, ices[:2], device=args.device, progress_stream=quiet)
     figures = {"case": args.case, "device": None, "duration_s": args.duration, "batches": []}
     for n in args.counts:
         t0 = time.perf_counter()
