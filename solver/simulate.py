@@ -110,6 +110,8 @@ def check_batch(cases: list[dict]) -> None:
 def _check_same_floes(ices) -> None:
     """A batched DEM shares one time step and one neighbour grid (cells of the largest floe):
     the realizations' floes must come in the same sizes, as a case's fields do."""
+    if any(i.sizes.get("floe", 0) == 0 for i in ices):
+        raise ValueError("a realization's field has no floes: run them one by one")
     sizes = [np.unique(np.column_stack([i.n_sides.values, i.circumradius.values,
                                         i.thickness.values]), axis=0) for i in ices]
     if any(not np.array_equal(s, sizes[0]) for s in sizes[1:]):
@@ -176,9 +178,10 @@ def _no_loads() -> dict:
 
 
 def floe_stats(dem: FloeDEM, floes: list[slice]) -> list[dict]:
-    """Each field's floe read-outs for a sample: contacts, kinetic energy (J), the
-    dissipation books (J), the deepest overlap (m), floes awake and frozen (each array read
-    from the device once)."""
+    """Each field's floe read-outs for a sample: contacts, kinetic energy (J), the deepest
+    overlap (m), floes awake and frozen (each array read from the device once), and the
+    dissipation books (J; the model's, kept only where the stepper tracks energy, which
+    simulate's DEM does not: 0)."""
     st = dem.state
     contacts, awake, frozen = st.n_contacts.numpy(), st.awake.numpy(), st.frozen.numpy()
     depth = st.max_depth.numpy()
@@ -394,6 +397,10 @@ def simulate_batch(cases: list[dict], ices: list, out_paths=None, device: str | 
                 if recs[f].since_sample["n"]:
                     stats = floe_stats(dem, run.floes) if dem is not None else stats
                     recs[f].sample(t, states[f], stats[f])
+                # its hull held still where it ended, so its floes come to rest (and sleep)
+                # while the batch runs on; nothing of that field is recorded or checked
+                states[f, 3:6] = 0.0
+                states[f, 7] = states[f, 9] = 0.0
         progress(t)
     progress(t, force=True)
     wall = time.perf_counter() - wall0

@@ -25,7 +25,8 @@ properties:
       all their fields together (one batched DEM, one process; each run.nc bit for bit the
       realization run alone on the same device), `never` as one job each, `auto` batched
       where the simulate jobs run on a GPU and one job each on the CPU (where 2 cores run
-      2 fields side by side). Not part of any case: it changes no result.
+      2 fields side by side). Not part of any case: it changes no result of a run that
+      completes, but a batch stops whole where one of its realizations fails.
   base:
     $ref: "#/$defs/case"
     description: The complete default case; every other case overrides parts of it.

@@ -78,6 +78,8 @@ class FlowModel:
         self.n_fields = n_fields
         if field is None and n_fields != 1:
             raise ValueError(f"flow: {n_fields} fields need each floe's `field`")
+        if field is not None and field.shape[0] and int(field.numpy().max()) >= n_fields:
+            raise ValueError(f"flow: a floe's field is beyond n_fields ({n_fields})")
         self._ships = {}    # the update's device rows of the ships, kept (allocated once)
         self.cfg = flow_cfg
         self.panels = HullPanels(body_vertices, body_triangles) if flow_cfg["hull_flow"] else None

@@ -486,6 +486,7 @@ def _group_figures(group, summary: Summary, runs_cache, ice_cache) -> list[dict]
 
 def _provenance(summary: Summary, runs_cache) -> dict:
     rows, total, run_versions = [], 0.0, {}
+    batches_counted = set()   # a batch's runs share its wall time: counted once
     for label in summary.labels:
         for cid in summary.members(label):
             run = runs_cache.get(cid)
@@ -494,7 +495,11 @@ def _provenance(summary: Summary, runs_cache) -> dict:
                 continue
             a = run.attrs
             wall = float(a.get("provenance_wall_time_s", math.nan))
-            total += wall if math.isfinite(wall) else 0.0
+            batch = a.get("provenance_batch")
+            if math.isfinite(wall) and (batch is None or batch not in batches_counted):
+                total += wall
+            if batch is not None:
+                batches_counted.add(batch)
             rev = str(a.get("provenance_git_revision", "—"))
             rows.append([cid, a.get("provenance_device", "—"), fmt(wall, decimals=1),
                          f"{float(a.get('time_step_s', math.nan)):.3g}",

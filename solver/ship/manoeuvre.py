@@ -78,9 +78,9 @@ class Manoeuvre:
 def step_ships(ship: Ship, manoeuvres: list[Manoeuvre], t: float, states: np.ndarray, dt: float,
                external) -> tuple[np.ndarray, np.ndarray]:
     """One coupling step of several ships of one case, a manoeuvre each (the realizations
-    of a case): their rudders, one RK4 step of them all together (Ship.step on the array of
-    states), the constraints. states (ships, 10), external (ships, 6). Returns (states,
-    rudders deg)."""
+    of a case, so all propelled or none, as the first): their rudders, one RK4 step of them
+    all together (Ship.step on the array of states), the constraints. states (ships, 10),
+    external (ships, 6). Returns (states, rudders deg)."""
     rudders = np.array([m.rudder(t, s, dt) for m, s in zip(manoeuvres, states)])
     rps = ship.rps if manoeuvres[0].propelled else 0.0
     new = ship.step(states, dt, rudders, external, rps)

@@ -77,8 +77,10 @@ class Ship:
     vertical_free: bool = True
     kg_m: float = 0.441
     mesh: tuple[np.ndarray, np.ndarray] | None = None   # body frame (midship, waterline)
-    # the double-body lift and trim moment, .loads(u, v, r) -> (F_z, M_y about midship on the
-    # waterline): solver.flow.hull_pressure.HullPressure; None: hydrostatics only
+    # the double-body lift and trim moment about midship on the waterline, as the quadratic
+    # forms vertical_n and trim_n_m of (u, v, r) (and .loads(u, v, r) -> (F_z, M_y)):
+    # solver.flow.hull_pressure.HullPressure; None: hydrostatics only. Set before the first
+    # step: the kernel's `stepper` takes it, and the constants, then.
     hull_pressure: object | None = None
 
     # --- vertical constants

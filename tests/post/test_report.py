@@ -271,3 +271,22 @@ def test_the_report_lists_the_physics_switches(report):
     assert 'id="model-switches"' in text and 'href="#model-switches"' in text
     for key in report_module.PHYSICS_SWITCHES:
         assert f"<code>{key}</code>" in text, key
+
+
+def test_the_total_wall_time_counts_a_batch_once():
+    """A batch's run.nc files each carry the batch's wall time (provenance_batch): the
+    report's total adds it once, beside the runs of a job each."""
+    import types
+
+    import xarray as xr
+
+    from solver.report.report import _provenance
+
+    batch = '["R-r0", "R-r1"]'
+    runs = {"R-r0": xr.Dataset(attrs={"provenance_wall_time_s": 10.0, "provenance_batch": batch}),
+            "R-r1": xr.Dataset(attrs={"provenance_wall_time_s": 10.0, "provenance_batch": batch}),
+            "V2": xr.Dataset(attrs={"provenance_wall_time_s": 3.0})}
+    members = {"R": ["R-r0", "R-r1"], "V2": ["V2"]}
+    summary = types.SimpleNamespace(labels=list(members), members=members.get, ds=xr.Dataset())
+    got = _provenance(summary, runs)
+    assert got["total_wall"] == "13.0" and len(got["runs"]) == 3

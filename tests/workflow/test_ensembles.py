@@ -30,7 +30,8 @@ def planned(proc, rule: str) -> list[str]:
 
 
 def test_command_line_realizations_plan_two_jobs_per_ice_case(tmp_path):
-    proc = run_snakemake(tmp_path, QUICK, "--dry-run", "--config", "realizations=2")
+    proc = run_snakemake(tmp_path, QUICK, "--dry-run", "--config", "realizations=2",
+                         "batch_realizations=never")   # a job a field on any machine
     assert proc.returncode == 0, proc.stderr
     single = load_study(QUICK).cases
     expected = sorted(cid if case["ice"] is None else f"{cid}-r{k}"

@@ -113,4 +113,18 @@ def batched_ensembles():
 
 
 BATCHES = batched_ensembles()
+
+
+def batch_rule_names(base_ids):
+    """simulate_batch_<base id as a name>, made unique where two ids spell the same name."""
+    names = {}
+    for base_id in base_ids:
+        name = "simulate_batch_" + re.sub(r"[^A-Za-z0-9_]", "_", base_id)
+        while name in names.values():
+            name += "_"
+        names[base_id] = name
+    return names
+
+
+BATCH_RULE_NAMES = batch_rule_names(BATCHES)
 SIMULATED_ALONE = [c for c in CASES if not any(c in m for m in BATCHES.values())]

@@ -40,7 +40,7 @@ for base_id, members in BATCHES.items():
 
     rule:
         name:
-            f"simulate_batch_{re.sub(r'[^A-Za-z0-9_]', '_', base_id)}"
+            BATCH_RULE_NAMES[base_id]
         input:
             ice=[f"{case_dir(m)}/ice.nc" for m in members],
             warm=f"results/{STUDY_NAME}/.warp-kernels-warm",
@@ -53,8 +53,8 @@ for base_id, members in BATCHES.items():
         priority: batch_priority(members)
         resources:
             gpu=GPU_PER_SIMULATE,
-            runtime=60,
-            mem_mb=4000,
+            runtime=60 * len(members),  # a single job's limits for each field
+            mem_mb=4000 * len(members),
         params:
             cases=[run_params_of(m) for m in members],
         script:
