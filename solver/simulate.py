@@ -160,9 +160,8 @@ def build_batch(cases: list[dict], ices: list, device: str | None = None) -> Cou
             flow = FlowModel(dem.state, pv, pt, case["flow"], prop_at,
                              0.5 * cfg["propeller"]["diameter_m"], ship.rho_kg_m3, ship.lpp_m,
                              free_surface=case["water"]["free_surface"] == "double_body",
-                             floe_radius_m=dem.model.radius,
-                             field=dem.model.field if len(ices) > 1 else None,
-                             n_fields=len(ices))
+                             floe_radius_m=dem.model.radius, field=dem.model.field,
+                             n_fields=dem.model.n_fields)
     ends = np.cumsum(counts)
     return CoupledRun(
         ship, mans, dt_s, dem, flow, [slice(int(e - n), int(e)) for e, n in zip(ends, counts)],
@@ -254,6 +253,7 @@ class Recorder:
         yaw = 2.0 * np.arctan2(q[:, 2], q[:, 3])
         self.snapshots.append((x[:, 0].copy(), x[:, 1].copy(), yaw))
         self.snapshot_time.append(t)
+
     def dataset(self, case: dict) -> xr.Dataset:
         """run.nc's Dataset (docs/data-format.md), provenance aside."""
         ship, dem, snaps = self.run.ship, self.run.dem, self.snapshots
@@ -301,6 +301,7 @@ def _ice_interval(run: CoupledRun, states: np.ndarray, k: int, rudders: np.ndarr
     contacts per step (F,)."""
     ship, man, dem, flow = run.ship, run.manoeuvres[0], run.dem, run.flow
     ships = [ShipState.from_array(s) for s in states]
+    heading, u, v, r = states[:, 2], states[:, 3], states[:, 4], states[:, 5]
     poses = [ship.pose(st) for st in ships]
     rots = [quat_matrix(quat) for _, quat in poses]
     vel, omega = [], []
@@ -314,17 +315,15 @@ def _ice_interval(run: CoupledRun, states: np.ndarray, k: int, rudders: np.ndarr
     if freezes and k % run.flow_every == 0:
         # the far wake (along the course) or the far field (from the hull's waterline
         # rectangle): held still, and let go when the hull comes back
-        dem.stepper.freeze_far_field([(st.x0, st.y0) for st in ships], [st.heading for st in ships],
-                                     0.5 * ship.lpp_m, 0.5 * ship.mmg.beam_m,
-                                     run.freeze_behind_m, run.freeze_beyond_m)
+        dem.stepper.freeze_far_field(states[:, :2], heading, 0.5 * ship.lpp_m,
+                                     0.5 * ship.mmg.beam_m, run.freeze_behind_m, run.freeze_beyond_m)
     if flow is not None and k % run.flow_every == 0:
         # after the freeze, on its cadence: the floes frozen now stay so until the next
         # update, and their water is not read (the flow skips them; let go, they get it)
         loads = ship.loads(states, rudders, ship.rps if man.propelled else 0.0)
         thrust = loads["thrust"] if man.propelled else np.zeros(len(ships))
-        flow.update([p for p, _ in poses], [st.heading for st in ships], [st.u for st in ships],
-                    [st.v for st in ships], [st.r for st in ships], thrust,
-                    loads["advance_speed"], dem.state.frozen if freezes else None)
+        flow.update([p for p, _ in poses], heading, u, v, r, thrust, loads["advance_speed"],
+                    dem.state.frozen if freezes else None)
     n_sub = dem.stepper.steps_per_interval
     dem.stepper.run(n_sub, graph_steps=n_sub)
     load = dem.bodies.take_mesh_loads(dem.state.steps)
@@ -391,16 +390,17 @@ def simulate_batch(cases: list[dict], ices: list, out_paths=None, device: str | 
         if k % run.snapshot_every == 0:
             for f in going:
                 recs[f].snapshot(t)
-        for f in going:
-            if mans[f].finished(t, states[f]):
-                ended[f], ends[f] = True, t
-                if recs[f].since_sample["n"]:
-                    stats = floe_stats(dem, run.floes) if dem is not None else stats
-                    recs[f].sample(t, states[f], stats[f])
-                # its hull held still where it ended, so its floes come to rest (and sleep)
-                # while the batch runs on; nothing of that field is recorded or checked
-                states[f, 3:6] = 0.0
-                states[f, 7] = states[f, 9] = 0.0
+        ending = [f for f in going if mans[f].finished(t, states[f])]
+        if dem is not None and any(recs[f].since_sample["n"] for f in ending):
+            stats = floe_stats(dem, run.floes)     # for their last samples, read once
+        for f in ending:
+            ended[f], ends[f] = True, t
+            if recs[f].since_sample["n"]:
+                recs[f].sample(t, states[f], stats[f])
+            # its hull held still where it ended, so its floes come to rest (and sleep)
+            # while the batch runs on; nothing of that field is recorded or checked
+            states[f, 3:6] = 0.0
+            states[f, 7] = states[f, 9] = 0.0
         progress(t)
     progress(t, force=True)
     wall = time.perf_counter() - wall0

@@ -299,11 +299,12 @@ LOAD_NAMES = tuple(Loads.vars)
 def hull_struct(ship) -> Hull:
     """The Hull of an MMGShip."""
     h = Hull()
-    for name in ("x_g", "r0", "x_vv", "x_vr", "x_rr", "x_vvvv", "y_v", "y_r", "y_vvv", "y_vvr",
+    h.x_g = float(ship.x_g_m)
+    for name in ("r0", "x_vv", "x_vr", "x_rr", "x_vvvv", "y_v", "y_r", "y_vvv", "y_vvr",
                  "y_vrr", "y_rrr", "n_v", "n_r", "n_vvv", "n_vvr", "n_vrr", "n_rrr", "t_p",
                  "w_p0", "x_p", "c1", "c2_pos", "c2_neg", "t_r", "a_h", "x_h", "gamma_r_neg",
                  "gamma_r_pos", "l_r", "epsilon", "kappa", "f_alpha", "x_r"):
-        setattr(h, name, float(getattr(ship, name if name != "x_g" else "x_g_m")))
+        setattr(h, name, float(getattr(ship, name)))
     rho, L, d = ship.rho_kg_m3, ship.lpp_m, ship.draught_m
     h.rho, h.lpp, h.draught = rho, L, d
     h.dp, h.rudder_area, h.rudder_span = (ship.propeller_diameter_m, ship.rudder_area_m2,
@@ -334,32 +335,34 @@ def vertical_struct(free: bool, constants=None, x_flotation_m: float = 0.0,
     return vt
 
 
-def _column(values, n: int, device) -> wp.array:
-    return wp.array(np.broadcast_to(np.asarray(values, float), (n,)).copy(), dtype=wp.float64,
-                    device=device)
-
-
-def loads(hull: Hull, u, v_m, r, delta_rad, n_rps, device="cpu") -> dict[str, np.ndarray]:
-    """The MMG loads (Loads' names) of each state, as arrays of the states' broadcast shape."""
-    shape = np.broadcast_shapes(*(np.shape(a) for a in (u, v_m, r, delta_rad, n_rps)))
+def _elementwise(kernel, hull: Hull, args, dtype, device):
+    """`kernel` over the broadcast of `args` (numbers or arrays): its output as numpy, flat,
+    and the broadcast shape."""
+    shape = np.broadcast_shapes(*(np.shape(a) for a in args))
     count = int(np.prod(shape))
-    out = wp.empty(count, dtype=Loads, device=device)
-    wp.launch(eval_loads, dim=count, device=device,
-              inputs=[hull, *(_column(a, count, device) for a in (u, v_m, r, delta_rad, n_rps))],
-              outputs=[out])
-    got = out.numpy()
+    columns = [wp.array(np.broadcast_to(np.asarray(a, float), shape).ravel(), dtype=wp.float64,
+                        device=device) for a in args]
+    out = wp.empty(count, dtype=dtype, device=device)
+    wp.launch(kernel, dim=count, device=device, inputs=[hull, *columns], outputs=[out])
+    return out.numpy(), shape
+
+
+def loads(hull: Hull, u, v_m, r, delta_rad, n_rps, device="cpu") -> dict:
+    """The MMG loads (Loads' names) of each state: arrays of the inputs' broadcast shape,
+    numbers where every input is one."""
+    got, shape = _elementwise(eval_loads, hull, (u, v_m, r, delta_rad, n_rps), Loads, device)
+    if shape == ():
+        return {name: float(got[name][0]) for name in LOAD_NAMES}
     return {name: got[name].reshape(shape) for name in LOAD_NAMES}
 
 
-def accelerations(hull: Hull, u, v_m, r, X, Y, N, device="cpu") -> np.ndarray:
-    """(..., 3): u', v_m', r' of each state (MMG axes)."""
-    shape = np.broadcast_shapes(*(np.shape(a) for a in (u, v_m, r, X, Y, N)))
-    count = int(np.prod(shape))
-    out = wp.empty(count, dtype=wp.vec3d, device=device)
-    wp.launch(eval_accelerations, dim=count, device=device,
-              inputs=[hull, *(_column(a, count, device) for a in (u, v_m, r, X, Y, N))],
-              outputs=[out])
-    return out.numpy().reshape(*shape, 3)
+def accelerations(hull: Hull, u, v_m, r, X, Y, N, device="cpu"):
+    """u', v_m', r' of each state (MMG axes): arrays of the inputs' broadcast shape, numbers
+    where every input is one."""
+    got, shape = _elementwise(eval_accelerations, hull, (u, v_m, r, X, Y, N), wp.vec3d, device)
+    if shape == ():
+        return tuple(float(a) for a in got[0])
+    return tuple(got[:, i].reshape(shape) for i in range(3))
 
 
 class ShipStepper:

@@ -122,10 +122,7 @@ def loads(ship: MMGShip, u, v_m, r, delta_rad, n_rps) -> dict:
     u_P = u (1 - w_P); rudder normal force F_N, its parts X_R, Y_R, N_R, and the rudder
     inflow u_R, v_R. Numbers for numbers, arrays of the inputs' broadcast shape for arrays;
     computed by solver.ship.kernels (the one implementation)."""
-    got = kernels.loads(ship.hull, u, v_m, r, delta_rad, n_rps)
-    if all(np.ndim(a) == 0 for a in (u, v_m, r, delta_rad, n_rps)):
-        return {k: float(v) for k, v in got.items()}
-    return got
+    return kernels.loads(ship.hull, u, v_m, r, delta_rad, n_rps)
 
 
 def forces(ship: MMGShip, u, v_m, r, delta_rad, n_rps):
@@ -137,10 +134,7 @@ def forces(ship: MMGShip, u, v_m, r, delta_rad, n_rps):
 
 def accelerations(ship: MMGShip, u, v_m, r, X, Y, N):
     """Solve the coupled motion equations for (u', v_m', r') (solver.ship.kernels)."""
-    acc = kernels.accelerations(ship.hull, u, v_m, r, X, Y, N)
-    if all(np.ndim(a) == 0 for a in (u, v_m, r, X, Y, N)):
-        return tuple(float(a) for a in acc)
-    return acc[..., 0], acc[..., 1], acc[..., 2]
+    return kernels.accelerations(ship.hull, u, v_m, r, X, Y, N)
 
 
 def simulate(ship: MMGShip, duration_s: float, dt: float, u0: float, n_rps: float,

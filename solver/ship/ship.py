@@ -109,8 +109,6 @@ class Ship:
         a = s.array() if isinstance(s, ShipState) else np.asarray(s, float)
         n = self.rps if rps is None else rps
         f = loads(self.mmg, a[..., 3], -a[..., 4], -a[..., 5], np.radians(rudder_deg), n)
-        if a.ndim == 1 and np.ndim(rudder_deg) == 0:
-            f = {k: float(v) for k, v in f.items()}
         return {
             "thrust": f["thrust"], "torque": f["torque"], "advance_speed": f["u_p"],
             "rudder_force_x": f["x_r"], "rudder_force_y": -f["y_r"], "rudder_force_z": 0.0 * f["x_r"],

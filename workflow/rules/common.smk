@@ -55,19 +55,17 @@ def run_params(wildcards):
     return run_params_of(wildcards.case)
 
 
-def work_priority(wildcards):
+def batch_priority(case_ids):
     """Longest jobs first (solver/schedule.py), so no core idles at the end: log-scaled to
-    0-100, as Snakemake's scheduler weighs priorities in a linear programme."""
+    0-100, as Snakemake's scheduler weighs priorities in a linear programme; a job of
+    several cases (a batch) by their work together."""
     from solver.schedule import work_estimate
 
-    return round(10 * math.log10(1.0 + work_estimate(CASES[wildcards.case])))
+    return round(10 * math.log10(1.0 + sum(work_estimate(CASES[c]) for c in case_ids)))
 
 
-def batch_priority(members):
-    """`work_priority` of a batch: its realizations' work together."""
-    from solver.schedule import work_estimate
-
-    return round(10 * math.log10(1.0 + sum(work_estimate(CASES[m]) for m in members)))
+def work_priority(wildcards):
+    return batch_priority([wildcards.case])
 
 
 def openwater_run(wildcards):
@@ -96,20 +94,12 @@ GPU_PER_SIMULATE = 1 if shutil.which("nvidia-smi") else 0
 
 def batched_ensembles():
     """The cases whose realizations run as one simulate job (study key batch_realizations:
-    auto batches them where the simulate jobs have a GPU): base id -> realization ids."""
-    from solver.simulate import check_batch
-
+    auto batches them where the simulate jobs have a GPU): base id -> realization ids (an
+    expanded study's realizations are one case's, as simulate_batch checks)."""
     mode = STUDY.config["batch_realizations"]
     if mode == "never" or (mode == "auto" and not GPU_PER_SIMULATE):
         return {}
-    out = {}
-    for base_id, members in STUDY.ensembles.items():
-        try:
-            check_batch([CASES[m] for m in members])
-        except ValueError:
-            continue   # not one case's fields (cannot happen for an expanded study): one job each
-        out[base_id] = members
-    return out
+    return dict(STUDY.ensembles)
 
 
 BATCHES = batched_ensembles()
