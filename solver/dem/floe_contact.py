@@ -496,7 +496,10 @@ def find_floe_pairs(i: int, floes: Floes, grid: wp.uint64, query_radius: float, 
     store.n_pairs[i] = n_pairs
 
 
-@wp.func
+# Inlined into floe_forces: out of line, the CPU build copied its struct arguments (about
+# 2 KB) at every call, and the gather cost 3 to 16 % more of a case's wall time (V1, E, S,
+# R; docs/performance.md). Inlining add_body_contacts as well made the R turn 10 % slower.
+@wp.func(inline=True)
 def add_floe_contacts(load: Load, i: int, floes: Floes, grid: wp.uint64, query_radius: float,
                       law: ContactLaw, dt: wp.float64, old: ContactHistory, new: ContactHistory,
                       store: PairStore, selection: Selection) -> Load:

@@ -100,6 +100,7 @@ class Stepper:
         self._graph_len = 0
         self._graph_request: int | None = None
         self._short_graphs: dict[int, object] = {}
+        self._long_graphs: dict[tuple, object] = {}   # the CPU's long steps' first short steps
         self._graphs_revision = bodies.revision
         self.dt = float(dt_s) if dt_s is not None else model.stable_dt(dt_safety)
         self.coarse_ratio = 1      # short steps per long step (1: one rate)
@@ -135,7 +136,7 @@ class Stepper:
             n_steps -= 1
         if self._graphs_revision != self.bodies.revision:
             # new body arrays: graphs made before hold the old ones
-            self._short_graphs, self._graph_request = {}, None
+            self._short_graphs, self._long_graphs, self._graph_request = {}, {}, None
             self._graphs_revision = self.bodies.revision
         if m > 1 and self.compact_short_steps:
             return self._run_compacted(n_steps)
@@ -160,11 +161,12 @@ class Stepper:
         step's start (the query widened by what a floe can travel in one long step), by
         replaying a CPU graph of them (Python's cost per launch is more than the work of a
         few dozen floes). The list is a device array, its length first, so one graph per
-        parity of the long step's start serves every list."""
+        parity of the long step's start serves every list. The first short step is replayed
+        from a graph too (`_long_step_replayed`)."""
         st = self.state
         m = self.coarse_ratio
         for _ in range(n_steps // m):
-            self._step_once()
+            self._long_step_replayed()
             ids = np.flatnonzero((st.fine.numpy() == 1) & (st.awake.numpy() == 1))
             # room for twice the list; shrunk when it falls to a quarter (every listed
             # launch runs over the whole capacity, most of its threads returning at once)
@@ -183,6 +185,30 @@ class Stepper:
                 st.time += self.dt
                 st.steps += 1
         self.step(n_steps % m)
+
+    def _long_step_replayed(self) -> None:
+        """`_step_once` on a long step's start, its launches replayed from a CPU graph (one
+        per parity and sleep check, and per query radius, sleep margin and body arrays it
+        holds): the same kernels in the same order, for a tenth of the Python. The hash
+        grid is rebuilt before the replay, outside the graph."""
+        st, m = self.state, self.coarse_ratio
+        self._sleep_gap = max(self._sleep_gap, m)
+        every = max(1, self.cull_interval // m)
+        sleep_check = self.cull and (st.steps // m) % every == every - 1
+        if self._graphs_revision != self.bodies.revision:
+            # new body arrays: graphs made before hold the old ones
+            self._short_graphs, self._long_graphs = {}, {}
+            self._graphs_revision = self.bodies.revision
+        key = (st.steps % 2, sleep_check, self._query_margin, self.cull_margin_m())
+        if self.model.n:
+            self._build_grid()
+        if key not in self._long_graphs:
+            with wp.ScopedCapture(device=self.device) as capture:
+                self._step_once_launches(st.steps % 2, False, False, sleep_check)
+            self._long_graphs[key] = capture.graph
+        wp.capture_launch(self._long_graphs[key])
+        st.time += self.dt
+        st.steps += 1
 
     def _long_step_travel_m(self) -> float:
         """How far a floe moves in one long step at CULL_SPEED_LIMIT_M_S: the widening of a
@@ -283,18 +309,7 @@ class Stepper:
         reuse_grid = m > 1 and fine_only and self.short_steps_reuse_grid
         if md.n and not reuse_grid and not (self.grid_outside_graph and self._in_capture):
             self._build_grid()
-        if m > 1 and not fine_only:
-            margin = 2.0 * CULL_SPEED_LIMIT_M_S * dt * m  # both sides moving, one long step
-            classify_rates(self.device, md.n, self._floes, self._loads, self.grid,
-                           float(2.0 * md.radius_max + margin + self._query_margin), margin,
-                           bd.arrays, st.awake, st.fine)
-        bd.body_force.zero_()
-        bd.body_torque.zero_()
-        widen = self._long_step_travel_m() if reuse_grid else 0.0
-        self._step_launches(st.steps % 2, self._all_floes[fine_only], md.n,
-                            float(2.0 * md.radius_max + self._query_margin + widen))
-        if sleep_check:
-            self._update_sleep()
+        self._step_once_launches(st.steps % 2, fine_only, reuse_grid, sleep_check)
         if self.track_energy:
             st.dissipated_j += float(st.dissipation_step.numpy().sum())
             st.body_work_j += float(st.body_power.numpy().sum()) * dt
@@ -302,6 +317,24 @@ class Stepper:
             bd.move_planes(dt)
         st.time += dt
         st.steps += 1
+
+    def _step_once_launches(self, parity: int, fine_only: bool, reuse_grid: bool,
+                            sleep_check: bool) -> None:
+        """A step's launches after the grid's rebuild: on a long step's start the rates'
+        classification, then the step's (`_step_launches`) and the sleep check."""
+        md, bd, m = self.model, self.bodies, self.coarse_ratio
+        if m > 1 and not fine_only:
+            margin = 2.0 * CULL_SPEED_LIMIT_M_S * self.dt * m  # both sides moving, one long step
+            classify_rates(self.device, md.n, self._floes, self._loads, self.grid,
+                           float(2.0 * md.radius_max + margin + self._query_margin), margin,
+                           bd.arrays, self.state.awake, self.state.fine)
+        bd.body_force.zero_()
+        bd.body_torque.zero_()
+        widen = self._long_step_travel_m() if reuse_grid else 0.0
+        self._step_launches(parity, self._all_floes[fine_only], md.n,
+                            float(2.0 * md.radius_max + self._query_margin + widen))
+        if sleep_check:
+            self._update_sleep()
 
     # ---- sleep
     def cull_margin_m(self) -> float:

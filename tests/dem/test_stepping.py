@@ -8,6 +8,7 @@ import pytest
 import warp as wp
 
 from solver.dem import ContactSettings, DivergenceError, FloeDEM
+from solver.dem.stepper import Stepper
 
 from helpers.dem import DEVICES, RHO_I, STILL, H
 from helpers.meshes import box_mesh
@@ -277,6 +278,25 @@ def test_short_steps_on_the_long_steps_grid_find_every_contact(monkeypatch):
         assert dem.stepper.coarse_ratio >= 20
         runs[reuse] = (dem.state.arrays(), force)
     (a, fa), (b, fb) = runs[False], runs[True]
+    assert (np.abs(fa) > 0).sum() >= 3                # the box has met floes
+    assert np.array_equal(fa, fb)
+    for k in a:
+        assert np.array_equal(a[k], b[k]), k
+
+
+def test_the_cpus_replayed_multirate_steps_are_the_step_by_step_run(monkeypatch):
+    """The CPU's multirate run (each long step's first short step replayed from a graph, the
+    listed floes' short steps from another) against the same run launched step by step
+    over every floe: bit for bit, through contacts with the moving box and sleep checks."""
+    runs = {}
+    for replayed in (True, False):
+        if not replayed:
+            monkeypatch.setattr(Stepper, "run", lambda self, n, graph_steps=50: self.step(n))
+        dem, force = _stiff_sparse_run(True, "cpu", seconds=0.45, start_s=0.3)
+        assert dem.stepper.coarse_ratio >= 20
+        assert (len(dem.stepper._long_graphs) > 0) == replayed
+        runs[replayed] = (dem.state.arrays(), force)
+    (a, fa), (b, fb) = runs[True], runs[False]
     assert (np.abs(fa) > 0).sum() >= 3                # the box has met floes
     assert np.array_equal(fa, fb)
     for k in a:
