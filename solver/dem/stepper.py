@@ -189,8 +189,8 @@ class Stepper:
     def _long_step_replayed(self) -> None:
         """`_step_once` on a long step's start, its launches replayed from a CPU graph (one
         per parity and sleep check, and per query radius, sleep margin and body arrays it
-        holds): the same kernels in the same order, for a tenth of the Python. The hash
-        grid is rebuilt before the replay, outside the graph."""
+        holds): the same kernels in the same order, one Python call for a dozen launches.
+        The hash grid is rebuilt before the replay, outside the graph."""
         st, m = self.state, self.coarse_ratio
         self._sleep_gap = max(self._sleep_gap, m)
         every = max(1, self.cull_interval // m)
