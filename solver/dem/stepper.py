@@ -191,14 +191,8 @@ class Stepper:
         per parity and sleep check, and per query radius, sleep margin and body arrays it
         holds): the same kernels in the same order, one Python call for a dozen launches.
         The hash grid is rebuilt before the replay, outside the graph."""
-        st, m = self.state, self.coarse_ratio
-        self._sleep_gap = max(self._sleep_gap, m)
-        every = max(1, self.cull_interval // m)
-        sleep_check = self.cull and (st.steps // m) % every == every - 1
-        if self._graphs_revision != self.bodies.revision:
-            # new body arrays: graphs made before hold the old ones
-            self._short_graphs, self._long_graphs = {}, {}
-            self._graphs_revision = self.bodies.revision
+        st = self.state
+        sleep_check = self._long_step_sleep_check()
         key = (st.steps % 2, sleep_check, self._query_margin, self.cull_margin_m())
         if self.model.n:
             self._build_grid()
@@ -301,9 +295,7 @@ class Stepper:
             fine_only = st.steps % m != 0
         if sleep_check is None:   # step by step: every cull_interval steps, on a long step's start
             if m > 1:   # on a long step's start, every cull_interval steps or so
-                self._sleep_gap = max(self._sleep_gap, m)
-                every = max(1, self.cull_interval // m)
-                sleep_check = self.cull and not fine_only and (st.steps // m) % every == every - 1
+                sleep_check = self._long_step_sleep_check() and not fine_only
             else:
                 sleep_check = self.cull and (st.steps + 1) % self.cull_interval == 0
         reuse_grid = m > 1 and fine_only and self.short_steps_reuse_grid
@@ -317,6 +309,14 @@ class Stepper:
             bd.move_planes(dt)
         st.time += dt
         st.steps += 1
+
+    def _long_step_sleep_check(self) -> bool:
+        """Whether the long step starting at this step ends with a sleep check (every
+        cull_interval short steps or so); the sleep margin then covers one long step."""
+        m = self.coarse_ratio
+        self._sleep_gap = max(self._sleep_gap, m)
+        every = max(1, self.cull_interval // m)
+        return self.cull and (self.state.steps // m) % every == every - 1
 
     def _step_once_launches(self, parity: int, fine_only: bool, reuse_grid: bool,
                             sleep_check: bool) -> None:

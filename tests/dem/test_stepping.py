@@ -259,6 +259,16 @@ def test_multirate_stepping_matches_one_short_step_for_all(device):
 
 
 
+def _assert_same_runs(one, other):
+    """Two (state arrays, box forces) of _stiff_sparse_run, bit for bit, the box having met
+    floes."""
+    (a, fa), (b, fb) = one, other
+    assert (np.abs(fa) > 0).sum() >= 3
+    assert np.array_equal(fa, fb)
+    for k in a:
+        assert np.array_equal(a[k], b[k]), k
+
+
 def test_short_steps_on_the_long_steps_grid_find_every_contact(monkeypatch):
     """The GPU's way of multirate (every short step over all floes, in a graph) with the
     short steps querying the grid of their long step's start, widened by what a floe can
@@ -277,11 +287,7 @@ def test_short_steps_on_the_long_steps_grid_find_every_contact(monkeypatch):
         dem, force = _stiff_sparse_run(True, "cpu", seconds=0.45, start_s=0.3)
         assert dem.stepper.coarse_ratio >= 20
         runs[reuse] = (dem.state.arrays(), force)
-    (a, fa), (b, fb) = runs[False], runs[True]
-    assert (np.abs(fa) > 0).sum() >= 3                # the box has met floes
-    assert np.array_equal(fa, fb)
-    for k in a:
-        assert np.array_equal(a[k], b[k]), k
+    _assert_same_runs(runs[False], runs[True])
 
 
 def test_the_cpus_replayed_multirate_steps_are_the_step_by_step_run(monkeypatch):
@@ -296,8 +302,4 @@ def test_the_cpus_replayed_multirate_steps_are_the_step_by_step_run(monkeypatch)
         assert dem.stepper.coarse_ratio >= 20
         assert (len(dem.stepper._long_graphs) > 0) == replayed
         runs[replayed] = (dem.state.arrays(), force)
-    (a, fa), (b, fb) = runs[True], runs[False]
-    assert (np.abs(fa) > 0).sum() >= 3                # the box has met floes
-    assert np.array_equal(fa, fb)
-    for k in a:
-        assert np.array_equal(a[k], b[k]), k
+    _assert_same_runs(runs[True], runs[False])
