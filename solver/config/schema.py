@@ -20,13 +20,17 @@ from jsonschema.exceptions import best_match
 from ..errors import CaseError
 
 SCHEMA_PATH = Path(__file__).resolve().parent / "config.schema.yaml"
+# libyaml's parser where PyYAML has it (the same Python constructor, so the same values):
+# the schema and the paper study parse in 0.1 s instead of 0.9 s, and every Snakemake job
+# on a cluster parses them again
+SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 
 def load_yaml(path: str | Path) -> dict:
     """Read a YAML file; a missing file or bad syntax is a one-line CaseError."""
     try:
         with open(path) as f:
-            data = yaml.safe_load(f)
+            data = yaml.load(f, Loader=SAFE_LOADER)
     except FileNotFoundError:
         raise CaseError("", f"{path}: no such file") from None
     except yaml.YAMLError as err:
@@ -42,7 +46,7 @@ def load_yaml(path: str | Path) -> dict:
 @functools.cache
 def study_schema() -> dict:
     with open(SCHEMA_PATH) as f:
-        return yaml.safe_load(f)
+        return yaml.load(f, Loader=SAFE_LOADER)
 
 
 def case_schema() -> dict:

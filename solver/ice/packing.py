@@ -252,8 +252,19 @@ def _inside_and_clear(floes: FloeSet, x, y, theta) -> np.ndarray:
     outline = shape.outline(x, y, theta)
     ok = reg.contains_outline(outline)
     if patch is not None:
-        ok &= ~polygons_overlap(outline, patch.outline()[None], c)
+        # The exact test only for the sites near the patch: a floe whose centre is more
+        # than 2 R + c beyond the patch's box along x or y is separated along that patch
+        # edge's normal by more than c (its vertices lie within R of the centre), which is
+        # one of the test's axes, so the test passes it anyway (R of slack for rounding).
+        near = ok & ~_beyond_box(x, y, 2.0 * r + c, patch)
+        ok[near] = ~polygons_overlap(outline[near], patch.outline()[None], c)
     return ok
+
+
+def _beyond_box(x, y, gap_m: float, rect: Rect) -> np.ndarray:
+    """True where (x, y) lies more than gap_m outside rect along x or along y."""
+    return ((x < rect.x_min - gap_m) | (x > rect.x_max + gap_m)
+            | (y < rect.y_min - gap_m) | (y > rect.y_max + gap_m))
 
 
 def relax(floes: FloeSet, sweeps: int, step_m: float, rng: np.random.Generator,

@@ -159,3 +159,31 @@ def test_admissible_is_the_brute_force_vectorised_test(kind, n, step_r):
         assert moved[-1] == _clear_of_all_by_brute_force(floes, x, y, t, i)
         assert not floes.admissible(x, y, t)  # not excluded, the floe is in its own way
     assert 0.2 < np.mean(moved) < 0.8  # both decisions well represented
+
+
+
+@pytest.mark.parametrize("kind,n,theta", [("triangle", None, 0.3), ("square", None, 0.7),
+                                          ("polygon", 6, 0.0), ("polygon", 5, 1.1)])
+def test_lattice_sites_near_the_patch_are_tested_as_every_site_would_be(kind, n, theta):
+    """lattice_sites runs the exact overlap test only on the sites near the ice-free patch's
+    box: it keeps the same sites as that test run on every site, at lattice offsets that
+    put sites all around the patch, and none it keeps is closer to the patch than the
+    clearance (shapely's distance)."""
+    shape = regular_shape(kind, n, side_m=0.25)
+    region = Rect(0.0, 5.0, 0.0, 4.0)
+    patch = Rect(1.3, 2.9, 0.8, 2.1)
+    clearance = CLEARANCE_FRACTION * shape.circumradius_m
+    lattice = shape_lattice(shape)
+    scale = _densest_scale(lattice, clearance)
+    box = shapely.box(patch.x_min, patch.y_min, patch.x_max, patch.y_max)
+    for offset in ((0.0, 0.0), (0.011, 0.037), (0.1234, 0.0567)):
+        kept = lattice_sites(FloeSet(shape, region, patch, clearance, 1), lattice, scale, theta,
+                             offset)
+        x, y, t = lattice_sites(FloeSet(shape, region, None, clearance, 1), lattice, scale,
+                                theta, offset)
+        clear = ~polygons_overlap(shape.outline(x, y, t), patch.outline()[None], clearance)
+        for got, want in zip(kept, (x[clear], y[clear], t[clear])):
+            assert np.array_equal(got, want)
+        assert min(shapely.Polygon(shape.outline(*site)).distance(box)
+                   for site in zip(*kept)) >= clearance
+        assert (~clear).sum() > 10                  # sites at the patch were tested
