@@ -9,8 +9,7 @@ only the order matters.
 from __future__ import annotations
 
 from .dem import calibration
-from .dem.model import heave_added_mass
-from .dem.stepper import split_interval
+from .dem.calibration import heave_added_mass, split_interval
 from .ice.injector import check_ice
 
 # Floes within this of the hull (m) are counted as the awake ones, on the long step.
@@ -19,7 +18,7 @@ NEAR_HULL_M = 1.0
 
 def work_estimate(case: dict) -> float:
     """Floe-steps of a validated case's run. Two populations, after the stepper's two rates
-    (dem.multirate, see solver/dem/stepper.split_interval):
+    (dem.multirate, see solver/dem/calibration.split_interval):
 
     - the floes of the field over the hull's footprint grown by NEAR_HULL_M on every side
       (the rest mostly sleeps or is frozen) take every long step;

@@ -7,6 +7,7 @@ A module may import from its own layer or a lower one, never from a higher one; 
 from __future__ import annotations
 
 import ast
+import re
 from pathlib import Path
 
 import pytest
@@ -109,3 +110,21 @@ def test_the_check_finds_an_upward_import(tmp_path):
     assert {"solver.simulate", "solver.report"} <= found
     own = layer_of(module_name(probe, tmp_path))
     assert layer_of("solver.simulate") > own and layer_of("solver.report") > own
+
+
+def test_the_workflows_parse_imports_no_warp():
+    """What the Snakefile imports to plan a study (every Snakemake run parses it again, and
+    on a cluster every job, twice) loads neither Warp nor the DEM's kernels: job
+    priorities need only solver.dem.calibration's formulas, and Warp's import is a second."""
+    import subprocess
+    import sys
+
+    rules = "\n".join(p.read_text() for p in [ROOT / "Snakefile",
+                                               *(ROOT / "workflow" / "rules").glob("*.smk")])
+    planned = sorted(set(re.findall(r"^\s*from (solver[\w.]*) import", rules, re.M)))
+    assert "solver.schedule" in planned and "solver.config" in planned, planned
+    code = (f"import sys\nfor m in {planned!r}: __import__(m)\n"
+            "print(sorted(m for m in sys.modules if m == 'warp' or m.startswith('solver.dem.')))")
+    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
+                         text=True, check=True).stdout.strip()
+    assert out == "['solver.dem.calibration']", out

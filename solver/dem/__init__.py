@@ -4,60 +4,28 @@ Split as Newton splits a simulation: `FloeModel` (static floe properties, contac
 water), `FloeState` (what changes), `Bodies` (walls, the hull mesh), `Stepper` (time steps,
 graphs, multirate, sleep, freeze) and `Diagnostics` (energies, checks); `FloeDEM` wires one
 of each, and `dem_from_case` builds one from a case and its ice.nc.
+
+Its names load on first use (PEP 562 `__getattr__`): the workflow's parse, and so every job
+on a cluster, needs only `calibration`'s formulas (solver.schedule), and Warp's import
+alone takes a second.
 """
 
 from __future__ import annotations
 
-import numpy as np
-import xarray as xr
+import importlib
 
-from .bodies import Bodies, mesh_volume, sharp_edge_points
-from .diagnostics import Diagnostics, DivergenceError
-from .floe_dem import FloeDEM
-from .model import ContactSettings, FloeModel, WaterSettings, check_device, default_device
-from .state import FloeState
-from .stepper import Stepper
-
-__all__ = ["Bodies", "ContactSettings", "Diagnostics", "DivergenceError", "FloeDEM", "FloeModel",
-           "FloeState", "Stepper", "WaterSettings", "case_device", "check_device", "default_device",
-           "dem_from_case", "mesh_volume", "sharp_edge_points"]
+# name -> the submodule that defines it
+_HOMES = {
+    "Bodies": "bodies", "mesh_volume": "bodies", "sharp_edge_points": "bodies",
+    "Diagnostics": "diagnostics", "DivergenceError": "diagnostics", "FloeDEM": "floe_dem",
+    "ContactSettings": "model", "FloeModel": "model", "WaterSettings": "model",
+    "check_device": "model", "default_device": "model", "FloeState": "state",
+    "Stepper": "stepper", "case_device": "from_case", "dem_from_case": "from_case",
+}
+__all__ = sorted(_HOMES)
 
 
-def case_device(case: dict) -> str | None:
-    """The Warp device of a validated case's `dem.device` (None for auto: the GPU where there
-    is one); a CaseError if it asks for CUDA on a machine without a GPU."""
-    given = case["dem"]["device"]
-    device = {"auto": None, "cpu": "cpu", "cuda": "cuda:0"}[given]
-    return device and check_device(device, "dem.device", given)
-
-
-def dem_from_case(case: dict, ice: xr.Dataset | list[xr.Dataset], device: str | None = None, *,
-                  cull: bool = False, mesh_moving: bool = False, zone_x_m: float = 0.0) -> FloeDEM:
-    """The DEM of a validated case's floes (from its ice.nc), contact, water and dem settings,
-    its steps splitting the coupling interval dem.ship_step_s.
-
-    `ice`: one ice.nc Dataset, or a list of them (the realizations of a case): then one
-    batched DEM, field k holding the floes of ice[k] after those of the fields before it.
-    Floes start level and at rest, floating at their draft. `device`: None takes the case's
-    `dem.device` (auto: CUDA where there is a GPU). cull, mesh_moving, zone_x_m: see
-    Stepper and Bodies."""
-    dem_cfg = case["dem"]
-    if device is None:
-        device = case_device(case)
-    fields = ice if isinstance(ice, (list, tuple)) else [ice]
-    counts = [f.sizes["floe"] for f in fields]
-
-    def joined(name, dtype=float):
-        return np.concatenate([f[name].values if n else np.zeros(0, dtype)
-                               for f, n in zip(fields, counts)]).astype(dtype)
-
-    density = case["ice"]["density_kg_m3"] if case.get("ice") else 900.0
-    return FloeDEM(np.column_stack([joined("x"), joined("y")]), joined("orientation"),
-                   joined("n_sides", int), joined("circumradius"), joined("thickness"), density,
-                   contact=ContactSettings.from_case(case["contact"]),
-                   water=WaterSettings(**case["water"]), device=device,
-                   dt=dem_cfg["time_step_s"], dt_safety=dem_cfg["time_step_safety"],
-                   rest_speed_m_s=dem_cfg["rest_speed_m_s"], interval_s=dem_cfg["ship_step_s"],
-                   multirate=dem_cfg["multirate"], cull=cull, mesh_moving=mesh_moving,
-                   zone_x_m=zone_x_m,
-                   field=np.repeat(np.arange(len(fields)), counts) if len(fields) > 1 else None)
+def __getattr__(name: str):
+    if name in _HOMES:
+        return getattr(importlib.import_module(f".{_HOMES[name]}", __name__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

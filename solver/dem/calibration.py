@@ -1,4 +1,5 @@
-"""Contact constants from the case: stiffness from E and nu, damping from restitution, dt.
+"""Contact constants from the case: stiffness from E and nu, damping from restitution, dt
+(and the floes' heave added mass, and the split of a coupling interval into steps).
 
 Normal force laws (overlap d >= 0, overlap rate d' = -v_rel . n, repulsive positive):
 
@@ -152,3 +153,34 @@ def restitution_check(law: str, restitution: float) -> float:
 __all__ = ["heave_omega", "damping_factor", "effective_modulus",
            "tangential_ratio", "time_step", "normal_stiffnesses", "max_stiffness",
            "hertz_reference_stiffness", "restitution_check"]
+
+
+def heave_added_mass(water_density_kg_m3, area_m2):
+    """Heave added mass a33 = (4/3) rho_w a_eq^3 (kg) of floes of footprint area A, a_eq =
+    sqrt(A / pi) the equivalent disc's radius.
+
+    The high-frequency limit of a thin disc floating on the free surface: with phi = 0 on
+    the surface the flow below is half that of a disc in unbounded fluid, whose added mass
+    normal to its plane is (8/3) rho a^3 (Lamb 1932, Hydrodynamics, sec. 108; Newman 1977,
+    Marine Hydrodynamics, ch. 4). Radiation damping and the frequency dependence are left
+    out: benchmarks/floe_added_mass_bem.py compares it with a BEM solution.
+    """
+    a_eq = np.sqrt(np.asarray(area_m2, float) / np.pi)
+    return 4.0 / 3.0 * water_density_kg_m3 * a_eq ** 3
+
+
+def split_interval(interval_s: float, contact_dt_s: float, heave_omega_rad_s: float,
+                   safety: float, multirate: bool) -> tuple[float, int, int]:
+    """A coupling interval in steps: an even number of long steps no longer than
+    safety / omega_heave (water and buoyancy alone), each split into `ratio` short steps
+    no longer than the contact step. Returns (short step s, ratio, short steps per
+    interval); without multirate, one rate (ratio 1)."""
+    n_fine = max(2, math.ceil(interval_s / contact_dt_s - 1e-9))
+    n_fine += n_fine % 2
+    if not multirate:
+        return interval_s / n_fine, 1, n_fine
+    n_coarse = max(2, math.ceil(interval_s * heave_omega_rad_s / safety - 1e-9))
+    n_coarse += n_coarse % 2
+    n_coarse = min(n_coarse, n_fine)   # never shorter than the contact step (a given dt stays)
+    ratio = max(1, math.ceil(n_fine / n_coarse))
+    return interval_s / (n_coarse * ratio), ratio, n_coarse * ratio

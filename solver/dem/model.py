@@ -11,6 +11,7 @@ import warp as wp
 from ..constants import GRAVITY_M_S2
 from ..errors import CaseError
 from . import calibration
+from .calibration import heave_added_mass
 from .constants import choose_atomics
 from .contact_law import ContactLaw
 from .geometry import MAX_SIDES
@@ -63,20 +64,6 @@ class WaterSettings:
     floe_heave_added_mass: bool = True    # a33 = (4/3) rho_w a_eq^3 (see `heave_added_mass`)
     form_drag_width: str = "projected"    # projected | circumradius (the old 2 R)
     free_surface: str = "flat"            # flat (z = 0) | double_body (the hull flow's zeta)
-
-
-def heave_added_mass(water_density_kg_m3, area_m2):
-    """Heave added mass a33 = (4/3) rho_w a_eq^3 (kg) of floes of footprint area A, a_eq =
-    sqrt(A / pi) the equivalent disc's radius.
-
-    The high-frequency limit of a thin disc floating on the free surface: with phi = 0 on
-    the surface the flow below is half that of a disc in unbounded fluid, whose added mass
-    normal to its plane is (8/3) rho a^3 (Lamb 1932, Hydrodynamics, sec. 108; Newman 1977,
-    Marine Hydrodynamics, ch. 4). Radiation damping and the frequency dependence are left
-    out: benchmarks/floe_added_mass_bem.py compares it with a BEM solution.
-    """
-    a_eq = np.sqrt(np.asarray(area_m2, float) / np.pi)
-    return 4.0 / 3.0 * water_density_kg_m3 * a_eq ** 3
 
 
 def prism_inertia(mass, n_sides, radius, thickness):

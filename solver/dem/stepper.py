@@ -10,6 +10,7 @@ import warp as wp
 
 from ..constants import GRAVITY_M_S2
 from .bodies import per_field
+from .calibration import split_interval
 from .culling import check_sleep, classify_rates
 from .far_field import apply_frozen, freeze_far_field
 from .floe_arrays import Selection, struct_from
@@ -20,23 +21,6 @@ from .integrate import advance_mesh_body, integrate_floes
 # Fastest a floe or body may move for the culling margin (m/s): a few times the study's
 # 1.22 m/s approach speed.
 CULL_SPEED_LIMIT_M_S = 5.0
-
-
-def split_interval(interval_s: float, contact_dt_s: float, heave_omega_rad_s: float,
-                   safety: float, multirate: bool) -> tuple[float, int, int]:
-    """A coupling interval in steps: an even number of long steps no longer than
-    safety / omega_heave (water and buoyancy alone), each split into `ratio` short steps
-    no longer than the contact step. Returns (short step s, ratio, short steps per
-    interval); without multirate, one rate (ratio 1)."""
-    n_fine = max(2, math.ceil(interval_s / contact_dt_s - 1e-9))
-    n_fine += n_fine % 2
-    if not multirate:
-        return interval_s / n_fine, 1, n_fine
-    n_coarse = max(2, math.ceil(interval_s * heave_omega_rad_s / safety - 1e-9))
-    n_coarse += n_coarse % 2
-    n_coarse = min(n_coarse, n_fine)   # never shorter than the contact step (a given dt stays)
-    ratio = max(1, math.ceil(n_fine / n_coarse))
-    return interval_s / (n_coarse * ratio), ratio, n_coarse * ratio
 
 
 class Stepper:
