@@ -23,7 +23,7 @@ import capytaine as cpt
 import numpy as np
 
 from solver.constants import GRAVITY_M_S2 as G
-from solver.dem.model import heave_added_mass
+from solver.dem.calibration import heave_added_mass
 
 RHO_W, RHO_I = 997.0, 900.0
 

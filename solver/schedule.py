@@ -9,7 +9,6 @@ only the order matters.
 from __future__ import annotations
 
 from .dem import calibration
-from .dem.calibration import heave_added_mass, split_interval
 from .ice.injector import check_ice
 
 # Floes within this of the hull (m) are counted as the awake ones, on the long step.
@@ -41,8 +40,9 @@ def work_estimate(case: dict) -> float:
     n_near = floes_per_m2 * min(region.area_m2, near_m2)
     n_touching = floes_per_m2 * min(region.area_m2, band_m2)
     heave = _heave_omega(case, shape)
-    short_dt_s, ratio, _ = split_interval(ship_step_s, _contact_step_s(case, shape, heave), heave,
-                                          case["dem"]["time_step_safety"], case["dem"]["multirate"])
+    short_dt_s, ratio, _ = calibration.split_interval(
+        ship_step_s, _contact_step_s(case, shape, heave), heave, case["dem"]["time_step_safety"],
+        case["dem"]["multirate"])
     long_steps = duration_s / (short_dt_s * ratio)
     short_steps = duration_s / short_dt_s
     return n_near * long_steps + n_touching * (short_steps - long_steps)
@@ -51,7 +51,8 @@ def work_estimate(case: dict) -> float:
 def _heave_omega(case: dict, shape) -> float:
     """The floes' heave frequency with their added mass (rad/s)."""
     ice, water = case["ice"], case["water"]
-    a33 = heave_added_mass(water["density_kg_m3"], shape.area_m2) if water["floe_heave_added_mass"] else 0.0
+    a33 = (calibration.heave_added_mass(water["density_kg_m3"], shape.area_m2)
+           if water["floe_heave_added_mass"] else 0.0)
     return float(calibration.heave_omega(water["density_kg_m3"], ice["density_kg_m3"],
                                          ice["thickness_m"], a33 / shape.area_m2))
 

@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import ast
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -116,9 +118,6 @@ def test_the_workflows_parse_imports_no_warp():
     """What the Snakefile imports to plan a study (every Snakemake run parses it again, and
     on a cluster every job, twice) loads neither Warp nor the DEM's kernels: job
     priorities need only solver.dem.calibration's formulas, and Warp's import is a second."""
-    import subprocess
-    import sys
-
     rules = "\n".join(p.read_text() for p in [ROOT / "Snakefile",
                                                *(ROOT / "workflow" / "rules").glob("*.smk")])
     planned = sorted(set(re.findall(r"^\s*from (solver[\w.]*) import", rules, re.M)))

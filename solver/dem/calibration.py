@@ -150,11 +150,6 @@ def restitution_check(law: str, restitution: float) -> float:
     return _restitution(law, damping_factor(law, restitution))
 
 
-__all__ = ["heave_omega", "damping_factor", "effective_modulus",
-           "tangential_ratio", "time_step", "normal_stiffnesses", "max_stiffness",
-           "hertz_reference_stiffness", "restitution_check"]
-
-
 def heave_added_mass(water_density_kg_m3, area_m2):
     """Heave added mass a33 = (4/3) rho_w a_eq^3 (kg) of floes of footprint area A, a_eq =
     sqrt(A / pi) the equivalent disc's radius.
@@ -184,3 +179,9 @@ def split_interval(interval_s: float, contact_dt_s: float, heave_omega_rad_s: fl
     n_coarse = min(n_coarse, n_fine)   # never shorter than the contact step (a given dt stays)
     ratio = max(1, math.ceil(n_fine / n_coarse))
     return interval_s / (n_coarse * ratio), ratio, n_coarse * ratio
+
+
+__all__ = ["heave_omega", "damping_factor", "effective_modulus",
+           "tangential_ratio", "time_step", "normal_stiffnesses", "max_stiffness",
+           "hertz_reference_stiffness", "restitution_check", "heave_added_mass",
+           "split_interval"]

@@ -11,7 +11,6 @@ import warp as wp
 from ..constants import GRAVITY_M_S2
 from ..errors import CaseError
 from . import calibration
-from .calibration import heave_added_mass
 from .constants import choose_atomics
 from .contact_law import ContactLaw
 from .geometry import MAX_SIDES
@@ -61,7 +60,7 @@ class WaterSettings:
     form_drag: float = 1.0
     skin_drag: float = 0.0055
     heave_drag: float = 1.0
-    floe_heave_added_mass: bool = True    # a33 = (4/3) rho_w a_eq^3 (see `heave_added_mass`)
+    floe_heave_added_mass: bool = True    # a33 = (4/3) rho_w a_eq^3 (see `calibration.heave_added_mass`)
     form_drag_width: str = "projected"    # projected | circumradius (the old 2 R)
     free_surface: str = "flat"            # flat (z = 0) | double_body (the hull flow's zeta)
 
@@ -160,8 +159,8 @@ class FloeModel:
         area = np.where(n_sides == 0, np.pi * radius ** 2,
                         0.5 * n_sides * radius ** 2 * np.sin(2 * np.pi / np.maximum(n_sides, 1)))
         mass = rho_i * area * thick
-        a33 = (heave_added_mass(self.water.density_kg_m3, area) if self.water.floe_heave_added_mass
-               else np.zeros(n))
+        a33 = (calibration.heave_added_mass(self.water.density_kg_m3, area)
+               if self.water.floe_heave_added_mass else np.zeros(n))
         self.radius_max = float(radius.max()) if n else 0.0
         self.host = dict(mass=mass, heave_added_mass=a33, area=area, thickness=thick, radius=radius,
                          n_sides=n_sides, inradius=np.where(n_sides == 0, radius, radius * c), density=rho_i)

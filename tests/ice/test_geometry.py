@@ -161,7 +161,6 @@ def test_admissible_is_the_brute_force_vectorised_test(kind, n, step_r):
     assert 0.2 < np.mean(moved) < 0.8  # both decisions well represented
 
 
-
 @pytest.mark.parametrize("kind,n,theta", [("triangle", None, 0.3), ("square", None, 0.7),
                                           ("polygon", 6, 0.0), ("polygon", 5, 1.1)])
 def test_lattice_sites_near_the_patch_are_tested_as_every_site_would_be(kind, n, theta):
