@@ -197,6 +197,28 @@ class Penetration:
     v_body: wp.vec3d
 
 
+@wp.struct
+class Holds:
+    """What a floe's outline points hold of the bodies. Staged (`found` 1, see
+    Stepper.set_staged_forces), they are found one thread a point, by the kernels
+    `floes_mesh_reach` and `outline_holds`, before the floe's thread gathers them: on a
+    GPU one floe's 2 n_face mesh queries in a row are the longest chain of a short step,
+    which waits for its slowest floe. Otherwise (`found` 0) the floe's own thread finds
+    them as it gathers, by the same functions."""
+
+    found: int
+    mesh_near: wp.array(dtype=wp.int32)          # per floe: the mesh may be within reach
+    pen: wp.array2d(dtype=Penetration)           # per floe and outline point (SAMPLES)
+
+
+def hold_store(n: int, device, found: bool) -> Holds:
+    """Holds for n floes (scratch: each step writes what it reads); not `found`: none held."""
+    rows = n if found else 1
+    return struct_from(Holds, None, found=int(found),
+                       mesh_near=wp.zeros(rows, dtype=wp.int32, device=device),
+                       pen=wp.zeros((rows, SAMPLES), dtype=Penetration, device=device))
+
+
 @wp.func
 def deepest_penetration(p: wp.vec3d, bodies: Bodies, mesh_near: int, search: wp.float64,
                         field: int) -> Penetration:
@@ -236,11 +258,9 @@ def deepest_penetration(p: wp.vec3d, bodies: Bodies, mesh_near: int, search: wp.
 
 
 @wp.func
-def add_outline_contacts(load: Load, i: int, floe: Floe, bodies: Bodies, mesh_near: int,
-                         law: ContactLaw, dt: wp.float64, old: ContactHistory, new: ContactHistory,
-                         reactions: Reactions) -> Load:
-    """The floe's outline points (top and bottom faces) against every body near it."""
-    ni = floe.n_sides
+def outline_points(floe: Floe, bodies: Bodies, mesh_near: int) -> int:
+    """How many outline points (top and bottom faces) of the floe meet the bodies: 2 n_face
+    where a wall or the mesh is near, else none."""
     ri = floe.radius
     hi = floe.thickness
     near = int(0)
@@ -249,21 +269,71 @@ def add_outline_contacts(load: Load, i: int, floe: Floe, bodies: Bodies, mesh_ne
             near = 1
     if mesh_near == 1:
         near = 1
-    n_face = face_points(ni)
+    n_face = face_points(floe.n_sides)
     if near == 0:
         n_face = 0
+    return 2 * n_face
+
+
+@wp.func
+def outline_point(floe: Floe, k: int) -> wp.vec3d:
+    """The floe's outline point k (world frame, m): of its bottom face for k < n_face, of its
+    top face above."""
+    n_face = face_points(floe.n_sides)
+    lp = local_outline_point(floe.n_sides, floe.radius, k % n_face)
+    zk = -HALF * floe.thickness
+    if k >= n_face:
+        zk = HALF * floe.thickness
+    return floe.x + wp.quat_rotate(floe.q, wp.vec3d(lp[0], lp[1], zk))
+
+
+@wp.func
+def mesh_reach(floe: Floe, bodies: Bodies) -> int:
+    """1 where the mesh may be within reach of the floe: one query at its centre spares the
+    2 n_face point queries where the floe is off the hull."""
+    mesh_near = int(0)
+    if bodies.has_mesh == 1:
+        c_mesh = wp.quat_rotate_inv(bodies.mesh_orientation[floe.field],
+                                    floe.x - bodies.mesh_motion[3 * floe.field])
+        mesh_near = floe_near_mesh(bodies, c_mesh, floe.radius, floe.thickness, F0)
+    return mesh_near
+
+
+@wp.func
+def outline_hold(floe: Floe, k: int, bodies: Bodies, mesh_near: int) -> Penetration:
+    """Outline point k's deepest hold on the bodies."""
+    return deepest_penetration(outline_point(floe, k), bodies, mesh_near,
+                               wp.float64(2.0) * floe.radius + floe.thickness, floe.field)
+
+
+@wp.func
+def find_outline_hold(i: int, k: int, floe: Floe, bodies: Bodies, holds: Holds):
+    """Outline point k's hold into holds.pen (after holds.mesh_near); nothing where the
+    floe's points meet no body."""
+    mesh_near = holds.mesh_near[i]
+    if k < outline_points(floe, bodies, mesh_near):
+        holds.pen[i, k] = outline_hold(floe, k, bodies, mesh_near)
+
+
+@wp.func
+def add_outline_contacts(load: Load, i: int, floe: Floe, bodies: Bodies, mesh_near: int,
+                         holds: Holds, law: ContactLaw, dt: wp.float64, old: ContactHistory,
+                         new: ContactHistory, reactions: Reactions) -> Load:
+    """The floe's outline points (top and bottom faces) against every body near it, in the
+    points' order (their holds found before, or now: see `Holds`)."""
+    n_points = outline_points(floe, bodies, mesh_near)
     for k in range(SAMPLES):
         new.bs_body[i, k] = -1
     counted = int(-2)      # the body n_on was counted for (-2: none yet)
     n_on = int(0)
-    for k in range(2 * n_face):
-        lp = local_outline_point(ni, ri, k % n_face)
-        zk = -HALF * hi
-        if k >= n_face:
-            zk = HALF * hi
-        p = floe.x + wp.quat_rotate(floe.q, wp.vec3d(lp[0], lp[1], zk))
-        pen = deepest_penetration(p, bodies, mesh_near, wp.float64(2.0) * ri + hi, floe.field)
+    for k in range(n_points):
+        pen = Penetration()
+        if holds.found == 1:
+            pen = holds.pen[i, k]
+        else:
+            pen = outline_hold(floe, k, bodies, mesh_near)
         if pen.body >= 0:
+            p = outline_point(floe, k)
             xi_prev = wp.vec3d(F0, F0, F0)
             if old.bs_body[i, k] == pen.body:
                 xi_prev = old.bs_xi[i, k]
@@ -275,7 +345,7 @@ def add_outline_contacts(load: Load, i: int, floe: Floe, bodies: Bodies, mesh_ne
             if pen.body != counted:
                 counted = pen.body
                 n_on = int(0)
-                for kk in range(2 * n_face):
+                for kk in range(n_points):
                     if old.bs_body[i, kk] == pen.body:
                         n_on = n_on + 1
             share = floe.mass / wp.float64(wp.max(n_on, 1))
@@ -374,19 +444,21 @@ def add_edge_contact(load: Load, i: int, floe: Floe, c_mesh: wp.vec3d, bodies: B
 
 
 @wp.func
-def add_body_contacts(load: Load, i: int, floe: Floe, bodies: Bodies, law: ContactLaw,
-                      dt: wp.float64, old: ContactHistory, new: ContactHistory,
+def add_body_contacts(load: Load, i: int, floe: Floe, bodies: Bodies, holds: Holds,
+                      law: ContactLaw, dt: wp.float64, old: ContactHistory, new: ContactHistory,
                       reactions: Reactions) -> Load:
-    """Floe i against the walls and the mesh: at its outline points, then (where the mesh has
-    edges) its edges against the mesh's sharp edges, then at the mesh's feature points; its
-    springs from `old`, into `new`."""
+    """Floe i against the walls and the mesh: at its outline points (their holds found
+    before, see `Holds`), then (where the mesh has edges) its edges against the mesh's
+    sharp edges, then at the mesh's feature points; its springs from `old`, into `new`."""
     c_mesh = wp.quat_rotate_inv(bodies.mesh_orientation[floe.field],
                                 floe.x - bodies.mesh_motion[3 * floe.field])
-    # one query at the centre spares the 2 n_face point queries where the floe is off the hull
     mesh_near = int(0)
-    if bodies.has_mesh == 1:
-        mesh_near = floe_near_mesh(bodies, c_mesh, floe.radius, floe.thickness, F0)
-    load = add_outline_contacts(load, i, floe, bodies, mesh_near, law, dt, old, new, reactions)
+    if holds.found == 1:
+        mesh_near = holds.mesh_near[i]
+    else:
+        mesh_near = mesh_reach(floe, bodies)
+    load = add_outline_contacts(load, i, floe, bodies, mesh_near, holds, law, dt, old, new,
+                                reactions)
     new.ft_xi[i] = wp.vec3d(F0, F0, F0)
     if bodies.n_edges > 0:
         new.ed_edge[i] = -1

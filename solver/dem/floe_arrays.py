@@ -94,6 +94,22 @@ class Load:
 
 
 @wp.func
+def load_of(loads: Loads, i: int) -> Load:
+    """Floe i's Load as `store_load` left it."""
+    load = Load()
+    load.force = loads.force[i]
+    load.torque = loads.torque[i]
+    load.elastic_energy = loads.elastic_energy[i]
+    load.body_power = loads.body_power[i]
+    load.max_depth = loads.max_depth[i]
+    load.n_contacts = loads.n_contacts[i]
+    load.loss_force = loads.loss_force[i]
+    load.loss_torque = loads.loss_torque[i]
+    load.loss_body = loads.loss_body[i]
+    return load
+
+
+@wp.func
 def store_load(loads: Loads, i: int, load: Load):
     loads.force[i] = load.force
     loads.torque[i] = load.torque

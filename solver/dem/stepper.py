@@ -10,6 +10,7 @@ import warp as wp
 
 from ..constants import GRAVITY_M_S2
 from .bodies import per_field
+from .body_contact import hold_store
 from .calibration import split_interval
 from .culling import check_sleep, classify_rates
 from .far_field import apply_frozen, freeze_far_field
@@ -65,6 +66,10 @@ class Stepper:
         # the kernels' views of the floes, their loads and histories (the same arrays all run)
         self._floes, self._loads, self._histories = state.kernel_views(model)
         self._pairs = pair_store(n, d)   # each step's floe pairs (scratch, see floe_contact)
+        # One launch, each floe's thread computing all of its load; staged (set_staged_forces)
+        # is the GPU's candidate, for a short step waits for its slowest floe's chain of work:
+        # off until it is measured faster there (docs/performance.md, "Staged forces")
+        self.set_staged_forces(False)
         # False: each floe evaluates all its pairs itself (twice the work, the same result
         # bit for bit; the check of the shared evaluation). Set before the first step.
         self.shared_pairs = True
@@ -94,6 +99,14 @@ class Stepper:
             heave = float(model.heave_omega().max()) if multirate else 0.0
             self.dt, self.coarse_ratio, self.steps_per_interval = split_interval(
                 interval_s, self.dt, heave, dt_safety, multirate)
+
+    def set_staged_forces(self, staged: bool) -> None:
+        """The force kernel's stages launched one after another, the outline points' holds on
+        the bodies found one thread a point (see forces, body_contact.Holds), or all of a
+        floe's load in its own thread: the same functions in the same order, bit for bit the
+        same loads. Before the first step (graphs hold the launches)."""
+        self.staged_forces = staged
+        self._holds = hold_store(self.model.n, self.device, found=staged)  # scratch
 
     # ---- stepping
     def step(self, n_steps: int = 1) -> None:
@@ -223,8 +236,8 @@ class Stepper:
         old, new = self._histories[parity], self._histories[1 - parity]
         eval_floe_forces(self.device, dim, self._floes, st.water_velocity, st.water_surface,
                          st.external_force, selection, st.computed, self.grid, query_radius,
-                         md.law, md.water_law, self.dt, old, new, self._pairs, bd.arrays, self._loads,
-                         bd.reactions, self.shared_pairs)
+                         md.law, md.water_law, self.dt, old, new, self._pairs, bd.arrays, self._holds,
+                         self._loads, bd.reactions, self.shared_pairs, self.staged_forces)
         if bd.mesh is not None:
             advance_mesh_body(self.device, md.n_fields, bd.arrays, bd.reactions, bd.mesh_wrench_sum,
                               self.dt if bd.mesh_moving else 0.0)
