@@ -288,13 +288,18 @@ def outline_point(floe: Floe, k: int) -> wp.vec3d:
 
 
 @wp.func
-def mesh_reach(floe: Floe, bodies: Bodies) -> int:
-    """1 where the mesh may be within reach of the floe: one query at its centre spares the
-    2 n_face point queries where the floe is off the hull."""
+def mesh_frame_centre(floe: Floe, bodies: Bodies) -> wp.vec3d:
+    """The floe's centre in the frame of its field's mesh (m)."""
+    return wp.quat_rotate_inv(bodies.mesh_orientation[floe.field],
+                              floe.x - bodies.mesh_motion[3 * floe.field])
+
+
+@wp.func
+def mesh_reach(floe: Floe, bodies: Bodies, c_mesh: wp.vec3d) -> int:
+    """1 where the mesh may be within reach of the floe (centre c_mesh in the mesh frame):
+    one query at its centre spares the 2 n_face point queries where the floe is off the hull."""
     mesh_near = int(0)
     if bodies.has_mesh == 1:
-        c_mesh = wp.quat_rotate_inv(bodies.mesh_orientation[floe.field],
-                                    floe.x - bodies.mesh_motion[3 * floe.field])
         mesh_near = floe_near_mesh(bodies, c_mesh, floe.radius, floe.thickness, F0)
     return mesh_near
 
@@ -450,13 +455,12 @@ def add_body_contacts(load: Load, i: int, floe: Floe, bodies: Bodies, holds: Hol
     """Floe i against the walls and the mesh: at its outline points (their holds found
     before, see `Holds`), then (where the mesh has edges) its edges against the mesh's
     sharp edges, then at the mesh's feature points; its springs from `old`, into `new`."""
-    c_mesh = wp.quat_rotate_inv(bodies.mesh_orientation[floe.field],
-                                floe.x - bodies.mesh_motion[3 * floe.field])
+    c_mesh = mesh_frame_centre(floe, bodies)
     mesh_near = int(0)
     if holds.found == 1:
         mesh_near = holds.mesh_near[i]
     else:
-        mesh_near = mesh_reach(floe, bodies)
+        mesh_near = mesh_reach(floe, bodies, c_mesh)
     load = add_outline_contacts(load, i, floe, bodies, mesh_near, holds, law, dt, old, new,
                                 reactions)
     new.ft_xi[i] = wp.vec3d(F0, F0, F0)

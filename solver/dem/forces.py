@@ -18,6 +18,7 @@ from .body_contact import (
     Reactions,
     add_body_contacts,
     find_outline_hold,
+    mesh_frame_centre,
     mesh_reach,
 )
 from .constants import F0, KERNEL_OPTIONS, SAMPLES
@@ -59,7 +60,8 @@ def floes_mesh_reach(floes: Floes, selection: Selection, bodies: Bodies, holds: 
     i = selected_floe(selection, wp.tid())
     if i < 0 or skipped(selection, i):
         return
-    holds.mesh_near[i] = mesh_reach(floe_at(floes, i), bodies)
+    floe = floe_at(floes, i)
+    holds.mesh_near[i] = mesh_reach(floe, bodies, mesh_frame_centre(floe, bodies))
 
 
 @wp.kernel
@@ -74,18 +76,26 @@ def outline_holds(floes: Floes, selection: Selection, bodies: Bodies, holds: Hol
 
 
 @wp.func
-def skip_floe(i: int, computed: wp.array(dtype=wp.int32), loads: Loads,
-              old_history: ContactHistory, new_history: ContactHistory):
-    """A floe left out of this step (see `skipped`): at rest in equilibrium, touching nothing,
-    no force to compute (see `sleep`); or a free floe between its long steps (see
-    `classify`): it touches nothing either. On the first skipped step its outputs and both
-    contact histories are cleared (a later step must not read a stale spring); after that
-    nothing is written."""
-    if computed[i] == 1:
-        computed[i] = 0
-        store_load(loads, i, Load())
-        forget_contacts(new_history, i)
-        forget_contacts(old_history, i)
+def computed_floe(selection: Selection, tid: int, computed: wp.array(dtype=wp.int32),
+                  loads: Loads, old_history: ContactHistory, new_history: ContactHistory) -> int:
+    """Thread tid's floe, marked in `computed`, where this step computes its load; -1 past
+    the list's end or where the floe is left out (see `skipped`): at rest in equilibrium,
+    touching nothing, no force to compute (see `sleep`); or a free floe between its long
+    steps (see `classify`): it touches nothing either. On the first skipped step its
+    outputs and both contact histories are cleared (a later step must not read a stale
+    spring); after that nothing is written."""
+    i = selected_floe(selection, tid)
+    if i < 0:
+        return -1
+    if skipped(selection, i):
+        if computed[i] == 1:
+            computed[i] = 0
+            store_load(loads, i, Load())
+            forget_contacts(new_history, i)
+            forget_contacts(old_history, i)
+        return -1
+    computed[i] = 1
+    return i
 
 
 @wp.func
@@ -113,13 +123,9 @@ def floe_forces(
     old_history into new_history. `computed` marks the floes computed at the last step.
     Staged, the three stages are launched one after another instead (`floe_water_stage`,
     `floe_contact_stage`, `body_contact_stage`)."""
-    i = selected_floe(selection, wp.tid())
+    i = computed_floe(selection, wp.tid(), computed, loads, old_history, new_history)
     if i < 0:
         return
-    if skipped(selection, i):
-        skip_floe(i, computed, loads, old_history, new_history)
-        return
-    computed[i] = 1
     floe = floe_at(floes, i)
     load = weight_and_water(floe, external_force[i], water, water_velocity[i], water_surface[i])
     load = add_floe_contacts(load, i, floes, grid, query_radius, law, dt, old_history,
@@ -136,13 +142,9 @@ def floe_water_stage(
     water: Water, old_history: ContactHistory, new_history: ContactHistory, loads: Loads,
 ):
     """`floe_forces`' first stage: the skipped floes, and the others' weight and water."""
-    i = selected_floe(selection, wp.tid())
+    i = computed_floe(selection, wp.tid(), computed, loads, old_history, new_history)
     if i < 0:
         return
-    if skipped(selection, i):
-        skip_floe(i, computed, loads, old_history, new_history)
-        return
-    computed[i] = 1
     store_load(loads, i, weight_and_water(floe_at(floes, i), external_force[i], water,
                                           water_velocity[i], water_surface[i]))
 
