@@ -13,6 +13,7 @@ from .body_contact import Bodies as BodyArrays
 from .body_contact import Reactions, body_arrays
 from .edge_contact import sharp_edges
 from .floe_arrays import struct_from
+from .mesh_sides import queried_mesh
 
 
 def sharp_edge_points(vertices: np.ndarray, triangles: np.ndarray, angle_deg: float,
@@ -83,6 +84,8 @@ class Bodies:
         self.mesh_moving = mesh_moving
         self.zone_x_m = zone_x_m
         self.revision = 0
+        self.mesh_revision = 0             # how many meshes were set (the kept mesh queries')
+        self.mesh_sides_sound = False      # see mesh_sides
         self.planes: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
         self.mesh = None
         self.mesh_points = None            # the mesh's vertices (float32) and triangle indices,
@@ -151,7 +154,8 @@ class Bodies:
     def _kernel_views(self) -> tuple[BodyArrays, Reactions]:
         """The bodies and their reaction sums as the kernels take them."""
         arrays = body_arrays(len(self.planes), self.plane_point, self.plane_normal,
-                             self.plane_velocity, self.mesh, self.mesh_motion,
+                             self.plane_velocity, self.mesh, self.mesh_revision,
+                             self.mesh_sides_sound, self.mesh_motion,
                              self.mesh_orientation, self.mesh_box, self.feature_grid,
                              self.feature_points, self.edges)
         reactions = struct_from(Reactions, self, zone_x=self.zone_x_m)
@@ -192,8 +196,10 @@ class Bodies:
         if mesh_volume(vertices, triangles) < 0.0:  # inside-out: turn every face
             triangles = triangles[:, ::-1].copy()
         self.mesh_points = wp.array(vertices.astype(np.float32), dtype=wp.vec3, device=self.device)
-        self.mesh_triangles = wp.array(triangles.ravel(), dtype=wp.int32, device=self.device)
+        queried, self.mesh_sides_sound = queried_mesh(vertices, triangles)
+        self.mesh_triangles = wp.array(queried.ravel(), dtype=wp.int32, device=self.device)
         self.mesh = wp.Mesh(points=self.mesh_points, indices=self.mesh_triangles)
+        self.mesh_revision += 1
         spacing = feature_spacing_m or 0.25 * float(self.model.host["inradius"].min())
         feats = sharp_edge_points(vertices, triangles, feature_angle_deg, spacing)
         self.feature_points = wp.array(feats.astype(np.float32) if len(feats) else

@@ -30,6 +30,8 @@ class Bodies:
     plane_velocity: wp.array(dtype=wp.vec3d)  # m/s
     has_mesh: int
     mesh: wp.uint64                           # the wp.Mesh, in its body frame (m)
+    mesh_revision: int                        # how many meshes were set, this one included
+    mesh_sides_sound: int                     # 1: a point changes sides only across it (mesh_sides)
     # per field f: position (m), velocity (m/s), angular velocity (rad/s), world frame, at
     # 3 f .. 3 f + 2; orientation (x, y, z, w) at f: device arrays, so a captured graph sees
     # the pose written between launches
@@ -48,14 +50,17 @@ class Bodies:
     edge_half_length: wp.float64              # the longest edge's half length, m
 
 
-def body_arrays(n_planes: int, plane_point, plane_normal, plane_velocity, mesh, mesh_motion,
-                mesh_orientation, mesh_box, feature_grid, feature_points, edges) -> Bodies:
+def body_arrays(n_planes: int, plane_point, plane_normal, plane_velocity, mesh, mesh_revision,
+                mesh_sides_sound, mesh_motion, mesh_orientation, mesh_box, feature_grid,
+                feature_points, edges) -> Bodies:
     """`Bodies` of the first n_planes walls of the plane arrays and of `mesh` (a wp.Mesh, or
-    None), with the hash grid (a wp.HashGrid) over its feature points and `edges` (a dict
-    of the edge fields of `Bodies`)."""
+    None; the mesh_revision-th set, its sides sound or not), with the hash grid (a
+    wp.HashGrid) over its feature points and `edges` (a dict of the edge fields of
+    `Bodies`)."""
     return struct_from(Bodies, None, n_planes=n_planes, plane_point=plane_point,
                        plane_normal=plane_normal, plane_velocity=plane_velocity,
                        has_mesh=0 if mesh is None else 1, mesh=0 if mesh is None else mesh.id,
+                       mesh_revision=mesh_revision, mesh_sides_sound=int(mesh_sides_sound),
                        mesh_motion=mesh_motion, mesh_orientation=mesh_orientation, mesh_box=mesh_box,
                        feature_grid=feature_grid.id, feature_points=feature_points, **edges)
 
@@ -102,39 +107,89 @@ def body_within(xi: wp.vec3d, pad: wp.float64, bodies: Bodies, moving_only: int,
     return near
 
 
+@wp.struct
+class SurfaceGap:
+    """A signed mesh query's answer, kept for the queries after it (see `kept_answer`): the
+    point asked (mesh frame, m), its signed distance to the surface found there (m, < 0
+    inside) and the mesh asked (`Bodies.mesh_revision`; 0: nothing kept)."""
+
+    at: wp.vec3d
+    distance: wp.float64
+    mesh_revision: int
+
+
 @wp.func
-def mesh_within(mesh: wp.uint64, p: wp.vec3d, dist: wp.float64, search: wp.float64) -> int:
-    """1 where the mesh's surface comes within `dist` of the point p (mesh frame), or p is
-    inside the mesh with the surface within `search` (>= dist); a point deeper inside than
-    `search` is not seen (as by the outline points' own queries, which search as far)."""
+def signed_gap(mesh: wp.uint64, p: wp.vec3d, search: wp.float64, revision: int):
+    """The mesh's closest point to p (mesh frame, m) within `search`, and what is kept of the
+    query (nothing where the surface is farther: the side is then unknown)."""
     mq = wp.mesh_query_point_sign_normal(mesh, wp.vec3(float(p[0]), float(p[1]), float(p[2])),
                                          float(search))
-    near = int(0)
+    gap = SurfaceGap()
+    cl64 = p
     if mq.result:
-        if mq.sign < 0.0:
-            near = 1
-        else:
-            cl = wp.mesh_eval_position(mesh, mq.face, mq.u, mq.v)
-            d = wp.length(wp.vec3d(wp.float64(cl[0]), wp.float64(cl[1]), wp.float64(cl[2])) - p)
-            if d <= dist:
+        cl = wp.mesh_eval_position(mesh, mq.face, mq.u, mq.v)
+        cl64 = wp.vec3d(wp.float64(cl[0]), wp.float64(cl[1]), wp.float64(cl[2]))
+        gap.at = p
+        gap.distance = wp.float64(mq.sign) * wp.length(cl64 - p)
+        gap.mesh_revision = revision
+    return cl64, gap
+
+
+@wp.func
+def kept_answer(kept: SurfaceGap, p: wp.vec3d, dist: wp.float64, revision: int,
+                sides_sound: int) -> int:
+    """What `mesh_within` answers at p (1: the surface within dist; 0: farther, p outside),
+    where a query kept settles it (else -1). The distance to a surface that does not move in
+    the mesh frame changes by at most what the point moved; and where the mesh's sides are
+    sound (mesh_sides), a point changes sides only across the surface. The single-precision
+    slack on both queries keeps the answer the one a query would give, bit for bit: a floe
+    away from the hull, or on it, asks once in the many short steps in which it moves
+    millimetres."""
+    answer = int(-1)
+    if revision > 0 and kept.mesh_revision == revision:
+        moved = wp.length(p - kept.at)
+        s = kept.distance
+        if wp.abs(s) + moved + MESH_SLACK_M <= dist:
+            answer = 1
+        elif sides_sound == 1 and s > F0 and s - moved > dist + MESH_SLACK_M:
+            answer = 0
+    return answer
+
+
+@wp.func
+def mesh_within(bodies: Bodies, p: wp.vec3d, dist: wp.float64, search: wp.float64,
+                kept: SurfaceGap):
+    """1 where the mesh's surface comes within `dist` of the point p (mesh frame), or p is
+    inside the mesh with the surface within `search` (>= dist); a point deeper inside than
+    `search` is not seen (as by the outline points' own queries, which search as far). The
+    query is made only where `kept` does not settle it; returns the answer and what is kept."""
+    near = kept_answer(kept, p, dist, bodies.mesh_revision, bodies.mesh_sides_sound)
+    gap = kept
+    if near < 0:
+        near = 0
+        cl, gap = signed_gap(bodies.mesh, p, search, bodies.mesh_revision)
+        if gap.mesh_revision > 0:
+            if gap.distance < F0 or wp.length(cl - p) <= dist:
                 near = 1
-    return near
+    return near, gap
 
 
 @wp.func
 def floe_near_mesh(bodies: Bodies, c_mesh: wp.vec3d, ri: wp.float64, hi: wp.float64,
-                   margin: wp.float64) -> int:
+                   margin: wp.float64, kept: SurfaceGap):
     """1 where a floe (centre c_mesh in the mesh frame, radius ri, thickness hi) may come
     within `margin` of the mesh: every part of it lies within r_corner of its centre, so
     a centre farther than r_corner + margin from the surface cannot; one query at the
     centre in place of the outline points' (a millimetre of slack for the single-precision
-    mesh). The bounding box is tried first."""
+    mesh), or none where `kept` settles it. The bounding box is tried first. Returns the
+    answer and what is kept of the centre's query."""
     near = int(0)
+    gap = kept
     if in_box(c_mesh, bodies.mesh_box[0], bodies.mesh_box[1], ri + hi + margin):
         r_corner = wp.sqrt(ri * ri + QUARTER * hi * hi)
-        near = mesh_within(bodies.mesh, c_mesh, r_corner + margin + MESH_SLACK_M,
-                           wp.float64(2.0) * ri + hi + margin)
-    return near
+        near, gap = mesh_within(bodies, c_mesh, r_corner + margin + MESH_SLACK_M,
+                                wp.float64(2.0) * ri + hi + margin, kept)
+    return near, gap
 
 
 @wp.func
@@ -204,26 +259,38 @@ class Holds:
     `floes_mesh_reach` and `outline_holds`, before the floe's thread gathers them: on a
     GPU one floe's 2 n_face mesh queries in a row are the longest chain of a short step,
     which waits for its slowest floe. Otherwise (`found` 0) the floe's own thread finds
-    them as it gathers, by the same functions."""
+    them as it gathers, by the same functions. Either way the mesh queries at each floe's
+    centre and outline points are kept (`centre_gap`, `point_gap`), and one is made again
+    only where the floe has moved too far for the kept one to give its answer (see
+    `kept_answer`): the holds are the queries' bit for bit."""
 
     found: int
     mesh_near: wp.array(dtype=wp.int32)          # per floe: the mesh may be within reach
     pen: wp.array2d(dtype=Penetration)           # per floe and outline point (SAMPLES)
+    keep: int                                    # 0: every query made (the check of the kept)
+    centre_gap: wp.array(dtype=SurfaceGap)       # per floe: the query at its centre
+    point_gap: wp.array2d(dtype=SurfaceGap)      # per floe and outline point
 
 
-def hold_store(n: int, device, found: bool) -> Holds:
-    """Holds for n floes (scratch: each step writes what it reads); not `found`: none held."""
+def hold_store(n: int, device, found: bool, keep: bool = True) -> Holds:
+    """Holds for n floes (the holds scratch, each step writes what it reads; not `found`: none
+    held), with room to keep every floe's mesh queries (none kept yet; not `keep`: none ever)."""
     rows = n if found else 1
-    return struct_from(Holds, None, found=int(found),
+    return struct_from(Holds, None, found=int(found), keep=int(keep),
                        mesh_near=wp.zeros(rows, dtype=wp.int32, device=device),
-                       pen=wp.zeros((rows, SAMPLES), dtype=Penetration, device=device))
+                       pen=wp.zeros((rows, SAMPLES), dtype=Penetration, device=device),
+                       centre_gap=wp.zeros(max(n, 1), dtype=SurfaceGap, device=device),
+                       point_gap=wp.zeros((max(n, 1), SAMPLES), dtype=SurfaceGap, device=device))
 
 
 @wp.func
 def deepest_penetration(p: wp.vec3d, bodies: Bodies, mesh_near: int, search: wp.float64,
-                        field: int) -> Penetration:
+                        field: int, keep: int, point_gap: wp.array2d(dtype=SurfaceGap), i: int,
+                        k: int) -> Penetration:
     """The walls' and, where `mesh_near`, the mesh's (at its pose in `field`; within `search`
-    of p, m) deepest hold of p."""
+    of p, m) deepest hold of p, floe i's outline point k (whose mesh query is kept in
+    point_gap, where `keep`: a point kept outside the mesh holds nothing of it until it has
+    moved as far)."""
     r = Penetration()
     r.depth = F0
     r.body = int(-1)
@@ -242,18 +309,21 @@ def deepest_penetration(p: wp.vec3d, bodies: Bodies, mesh_near: int, search: wp.
         pl = wp.quat_rotate_inv(mesh_q, p - mesh_x)
         # only a point inside the mesh's bounding box can be inside the mesh
         if in_box(pl, bodies.mesh_box[0], bodies.mesh_box[1], F0):
-            pl32 = wp.vec3(float(pl[0]), float(pl[1]), float(pl[2]))
-            mq = wp.mesh_query_point_sign_normal(bodies.mesh, pl32, float(search))
-            if mq.result and mq.sign < 0.0:
-                cl = wp.mesh_eval_position(bodies.mesh, mq.face, mq.u, mq.v)
-                cl64 = wp.vec3d(wp.float64(cl[0]), wp.float64(cl[1]), wp.float64(cl[2]))
-                d = wp.length(cl64 - pl)
-                if d > r.depth:
-                    r.depth = d
-                    r.body = bodies.n_planes
-                    r.normal = wp.quat_rotate(mesh_q, (cl64 - pl) / d)
-                    r.v_body = bodies.mesh_motion[3 * field + 1] + wp.cross(bodies.mesh_motion[3 * field + 2],
-                                                                            p - mesh_x)
+            kept = SurfaceGap()
+            if keep == 1:
+                kept = point_gap[i, k]
+            if kept_answer(kept, pl, F0, bodies.mesh_revision, bodies.mesh_sides_sound) != 0:
+                cl64, gap = signed_gap(bodies.mesh, pl, search, bodies.mesh_revision)
+                if keep == 1:
+                    point_gap[i, k] = gap
+                if gap.mesh_revision > 0 and gap.distance < F0:
+                    d = -gap.distance
+                    if d > r.depth:
+                        r.depth = d
+                        r.body = bodies.n_planes
+                        r.normal = wp.quat_rotate(mesh_q, (cl64 - pl) / d)
+                        r.v_body = bodies.mesh_motion[3 * field + 1] + wp.cross(
+                            bodies.mesh_motion[3 * field + 2], p - mesh_x)
     return r
 
 
@@ -295,20 +365,28 @@ def mesh_frame_centre(floe: Floe, bodies: Bodies) -> wp.vec3d:
 
 
 @wp.func
-def mesh_reach(floe: Floe, bodies: Bodies, c_mesh: wp.vec3d) -> int:
-    """1 where the mesh may be within reach of the floe (centre c_mesh in the mesh frame):
-    one query at its centre spares the 2 n_face point queries where the floe is off the hull."""
+def mesh_reach(i: int, floe: Floe, bodies: Bodies, c_mesh: wp.vec3d, holds: Holds) -> int:
+    """1 where the mesh may be within reach of floe i (centre c_mesh in the mesh frame): one
+    query at its centre (kept in holds.centre_gap) spares the 2 n_face point queries where
+    the floe is off the hull."""
     mesh_near = int(0)
     if bodies.has_mesh == 1:
-        mesh_near = floe_near_mesh(bodies, c_mesh, floe.radius, floe.thickness, F0)
+        gap = SurfaceGap()
+        if holds.keep == 1:
+            gap = holds.centre_gap[i]
+        mesh_near, gap = floe_near_mesh(bodies, c_mesh, floe.radius, floe.thickness, F0, gap)
+        if holds.keep == 1:
+            holds.centre_gap[i] = gap
     return mesh_near
 
 
 @wp.func
-def outline_hold(floe: Floe, k: int, bodies: Bodies, mesh_near: int) -> Penetration:
-    """Outline point k's deepest hold on the bodies."""
+def outline_hold(i: int, floe: Floe, k: int, bodies: Bodies, mesh_near: int,
+                 holds: Holds) -> Penetration:
+    """Floe i's outline point k's deepest hold on the bodies."""
     return deepest_penetration(outline_point(floe, k), bodies, mesh_near,
-                               wp.float64(2.0) * floe.radius + floe.thickness, floe.field)
+                               wp.float64(2.0) * floe.radius + floe.thickness, floe.field,
+                               holds.keep, holds.point_gap, i, k)
 
 
 @wp.func
@@ -317,7 +395,7 @@ def find_outline_hold(i: int, k: int, floe: Floe, bodies: Bodies, holds: Holds):
     floe's points meet no body."""
     mesh_near = holds.mesh_near[i]
     if k < outline_points(floe, bodies, mesh_near):
-        holds.pen[i, k] = outline_hold(floe, k, bodies, mesh_near)
+        holds.pen[i, k] = outline_hold(i, floe, k, bodies, mesh_near, holds)
 
 
 @wp.func
@@ -336,7 +414,7 @@ def add_outline_contacts(load: Load, i: int, floe: Floe, bodies: Bodies, mesh_ne
         if holds.found == 1:
             pen = holds.pen[i, k]
         else:
-            pen = outline_hold(floe, k, bodies, mesh_near)
+            pen = outline_hold(i, floe, k, bodies, mesh_near, holds)
         if pen.body >= 0:
             p = outline_point(floe, k)
             xi_prev = wp.vec3d(F0, F0, F0)
@@ -460,7 +538,7 @@ def add_body_contacts(load: Load, i: int, floe: Floe, bodies: Bodies, holds: Hol
     if holds.found == 1:
         mesh_near = holds.mesh_near[i]
     else:
-        mesh_near = mesh_reach(floe, bodies, c_mesh)
+        mesh_near = mesh_reach(i, floe, bodies, c_mesh, holds)
     load = add_outline_contacts(load, i, floe, bodies, mesh_near, holds, law, dt, old, new,
                                 reactions)
     new.ft_xi[i] = wp.vec3d(F0, F0, F0)

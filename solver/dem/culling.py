@@ -3,7 +3,7 @@ the long step of the water and buoyancy alone (`classify`)."""
 
 import warp as wp
 
-from .body_contact import Bodies, body_within, floe_near_mesh
+from .body_contact import Bodies, SurfaceGap, body_within, floe_near_mesh
 from .constants import F0, KERNEL_OPTIONS
 from .floe_arrays import Floes, Loads
 
@@ -104,7 +104,8 @@ def classify(
         # near the hull's surface, not just inside its bounding box (as in floe_forces)
         f = floes.field[i]
         c_mesh = wp.quat_rotate_inv(bodies.mesh_orientation[f], xi - bodies.mesh_motion[3 * f])
-        if floe_near_mesh(bodies, c_mesh, ri, hi, margin) == 1:
+        near, kept = floe_near_mesh(bodies, c_mesh, ri, hi, margin, SurfaceGap())
+        if near == 1:
             return
     query = wp.hash_grid_query(grid, wp.vec3(float(xi[0]), float(xi[1]), float(xi[2])), reach,
                                floes.field[i])

@@ -61,7 +61,7 @@ def floes_mesh_reach(floes: Floes, selection: Selection, bodies: Bodies, holds: 
     if i < 0 or skipped(selection, i):
         return
     floe = floe_at(floes, i)
-    holds.mesh_near[i] = mesh_reach(floe, bodies, mesh_frame_centre(floe, bodies))
+    holds.mesh_near[i] = mesh_reach(i, floe, bodies, mesh_frame_centre(floe, bodies), holds)
 
 
 @wp.kernel

@@ -66,6 +66,8 @@ class Stepper:
         # the kernels' views of the floes, their loads and histories (the same arrays all run)
         self._floes, self._loads, self._histories = state.kernel_views(model)
         self._pairs = pair_store(n, d)   # each step's floe pairs (scratch, see floe_contact)
+        # a floe's mesh queries kept for its next steps (see set_kept_mesh_queries)
+        self.keep_mesh_queries = True
         # One launch, each floe's thread computing all of its load; staged (set_staged_forces)
         # is the GPU's candidate, for a short step waits for its slowest floe's chain of work:
         # off until it is measured faster there (docs/performance.md, "Staged forces")
@@ -106,7 +108,16 @@ class Stepper:
         floe's load in its own thread: the same functions in the same order, bit for bit the
         same loads. Before the first step (graphs hold the launches)."""
         self.staged_forces = staged
-        self._holds = hold_store(self.model.n, self.device, found=staged)  # scratch
+        self._holds = hold_store(self.model.n, self.device, found=staged,
+                                 keep=self.keep_mesh_queries)
+
+    def set_kept_mesh_queries(self, keep: bool) -> None:
+        """Each floe's last mesh queries (at its centre and outline points) kept to answer its
+        next ones while it moves too little to change the answer (see
+        body_contact.kept_answer), or every query made anew: the check of the kept ones, bit
+        for bit the same loads. Before the first step."""
+        self.keep_mesh_queries = keep
+        self.set_staged_forces(self.staged_forces)
 
     # ---- stepping
     def step(self, n_steps: int = 1) -> None:
