@@ -45,14 +45,12 @@ def _fins(tri: np.ndarray, distinct: np.ndarray) -> np.ndarray:
     rot = np.roll(key, 1, axis=1)
     same = ((tri == key).all(1) | (tri == rot).all(1) | (tri == np.roll(key, 2, axis=1)).all(1))
     sign = np.where(same, 1, -1)
-    fin = np.zeros(len(tri), bool)
-    groups: dict[tuple, list[int]] = {}
-    for f in np.flatnonzero(distinct):
-        groups.setdefault(tuple(key[f]), []).append(f)
-    for faces in groups.values():
-        if len(faces) > 1 and sign[faces].sum() == 0:
-            fin[faces] = True
-    return fin
+    n = int(key.max()) + 1 if len(key) else 1
+    code = (key[:, 0].astype(np.int64) * n + key[:, 1]) * n + key[:, 2]
+    _, group, count = np.unique(code, return_inverse=True, return_counts=True)
+    group = group.reshape(-1)
+    signed = np.bincount(group, weights=np.where(distinct, sign, 0))
+    return distinct & (count[group] > 1) & (signed[group] == 0)
 
 
 def _slivers(corner: np.ndarray, tri: np.ndarray) -> np.ndarray:
@@ -72,8 +70,8 @@ def _closed_and_unfolded(corner: np.ndarray, tri: np.ndarray) -> bool:
     a = tri.reshape(-1)
     b = np.roll(tri, -1, axis=1).reshape(-1)
     face = np.repeat(np.arange(len(tri)), 3)
-    directed = np.stack([a, b], 1)
-    if len(np.unique(directed, axis=0)) != len(directed):
+    n = int(tri.max()) + 1
+    if len(np.unique(a.astype(np.int64) * n + b)) != len(a):
         return False                          # an edge run twice the same way
     order = np.lexsort((b, a))
     reverse = np.lexsort((a, b))

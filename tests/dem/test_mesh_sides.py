@@ -16,9 +16,9 @@ def test_the_study_hull_loses_its_forefoot_fin_and_is_sound():
     vertices, triangles = HullForm().solve_displacement().mesh()
     queried, sound = queried_mesh(vertices, triangles)
     assert sound
-    dropped = np.setdiff1d(np.arange(len(triangles)), np.flatnonzero(
-        (triangles[:, None, :] == queried[None, :, :]).all(2).any(1)))
-    assert len(dropped) == 2
+    kept = {tuple(face) for face in queried}
+    dropped = [f for f, face in enumerate(triangles) if tuple(face) not in kept]
+    assert len(dropped) == 2 and len(queried) == len(triangles) - 2
     fin = vertices[triangles[dropped]]
     assert np.all(fin[..., 1] == 0.0)                      # in the symmetry plane
     np.testing.assert_array_equal(np.sort(fin[0], axis=0), np.sort(fin[1], axis=0))
