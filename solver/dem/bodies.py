@@ -73,8 +73,9 @@ class Bodies:
     `mesh_moving`: each step moves the mesh on with its velocity (its owner sets the pose
     and velocity every coupling interval); False: it stays where it was put. `revision`
     counts the changes that allocate new body arrays (a captured graph holds the arrays of
-    its capture); `arrays` and `reactions` are the kernels' views of them (see
-    body_contact.Bodies and Reactions), made anew at each such change.
+    its capture, and a kept mesh query is of one revision's mesh); `arrays` and `reactions`
+    are the kernels' views of them (see body_contact.Bodies and Reactions), made anew at
+    each such change.
     """
 
     def __init__(self, model, mesh_moving: bool = False, zone_x_m: float = 0.0):
@@ -84,7 +85,6 @@ class Bodies:
         self.mesh_moving = mesh_moving
         self.zone_x_m = zone_x_m
         self.revision = 0
-        self.mesh_revision = 0             # how many meshes were set (the kept mesh queries')
         self.mesh_sides_sound = False      # see mesh_sides
         self.planes: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
         self.mesh = None
@@ -125,9 +125,9 @@ class Bodies:
         self.planes.append((np.asarray(point, float), normal / np.linalg.norm(normal),
                             np.asarray(velocity, float)))
         self.plane_point, self.plane_normal, self.plane_velocity = self._plane_arrays()
+        self.revision += 1
         self.body_force, self.body_torque = self._body_wrench_arrays()
         self.arrays, self.reactions = self._kernel_views()
-        self.revision += 1
         return len(self.planes) - 1
 
     def move_planes(self, dt: float) -> None:
@@ -154,7 +154,7 @@ class Bodies:
     def _kernel_views(self) -> tuple[BodyArrays, Reactions]:
         """The bodies and their reaction sums as the kernels take them."""
         arrays = body_arrays(len(self.planes), self.plane_point, self.plane_normal,
-                             self.plane_velocity, self.mesh, self.mesh_revision,
+                             self.plane_velocity, self.mesh, self.revision,
                              self.mesh_sides_sound, self.mesh_motion,
                              self.mesh_orientation, self.mesh_box, self.feature_grid,
                              self.feature_points, self.edges)
@@ -199,7 +199,6 @@ class Bodies:
         queried, self.mesh_sides_sound = queried_mesh(vertices, triangles)
         self.mesh_triangles = wp.array(queried.ravel(), dtype=wp.int32, device=self.device)
         self.mesh = wp.Mesh(points=self.mesh_points, indices=self.mesh_triangles)
-        self.mesh_revision += 1
         spacing = feature_spacing_m or 0.25 * float(self.model.host["inradius"].min())
         feats = sharp_edge_points(vertices, triangles, feature_angle_deg, spacing)
         self.feature_points = wp.array(feats.astype(np.float32) if len(feats) else
@@ -212,9 +211,9 @@ class Bodies:
         self.n_edges = self.edges["n_edges"]
         self.mesh_box = wp.array(np.array([vertices.min(0), vertices.max(0)]), dtype=wp.vec3d,
                                  device=self.device)
+        self.revision += 1
         self.body_force, self.body_torque = self._body_wrench_arrays()
         self.arrays, self.reactions = self._kernel_views()
-        self.revision += 1
         return self.mesh_body_id
 
     def set_mesh_pose(self, position, quat_xyzw, velocity=(0.0, 0.0, 0.0), omega=(0.0, 0.0, 0.0)):

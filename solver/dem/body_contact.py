@@ -30,7 +30,7 @@ class Bodies:
     plane_velocity: wp.array(dtype=wp.vec3d)  # m/s
     has_mesh: int
     mesh: wp.uint64                           # the wp.Mesh, in its body frame (m)
-    mesh_revision: int                        # how many meshes were set, this one included
+    revision: int                             # the owner's (dem.bodies.Bodies) revision
     mesh_sides_sound: int                     # 1: a point changes sides only across it (mesh_sides)
     # per field f: position (m), velocity (m/s), angular velocity (rad/s), world frame, at
     # 3 f .. 3 f + 2; orientation (x, y, z, w) at f: device arrays, so a captured graph sees
@@ -50,17 +50,17 @@ class Bodies:
     edge_half_length: wp.float64              # the longest edge's half length, m
 
 
-def body_arrays(n_planes: int, plane_point, plane_normal, plane_velocity, mesh, mesh_revision,
+def body_arrays(n_planes: int, plane_point, plane_normal, plane_velocity, mesh, revision,
                 mesh_sides_sound, mesh_motion, mesh_orientation, mesh_box, feature_grid,
                 feature_points, edges) -> Bodies:
     """`Bodies` of the first n_planes walls of the plane arrays and of `mesh` (a wp.Mesh, or
-    None; the mesh_revision-th set, its sides sound or not), with the hash grid (a
+    None; its sides sound or not) at the owner's `revision`, with the hash grid (a
     wp.HashGrid) over its feature points and `edges` (a dict of the edge fields of
     `Bodies`)."""
     return struct_from(Bodies, None, n_planes=n_planes, plane_point=plane_point,
                        plane_normal=plane_normal, plane_velocity=plane_velocity,
                        has_mesh=0 if mesh is None else 1, mesh=0 if mesh is None else mesh.id,
-                       mesh_revision=mesh_revision, mesh_sides_sound=int(mesh_sides_sound),
+                       revision=revision, mesh_sides_sound=int(mesh_sides_sound),
                        mesh_motion=mesh_motion, mesh_orientation=mesh_orientation, mesh_box=mesh_box,
                        feature_grid=feature_grid.id, feature_points=feature_points, **edges)
 
@@ -111,11 +111,12 @@ def body_within(xi: wp.vec3d, pad: wp.float64, bodies: Bodies, moving_only: int,
 class SurfaceGap:
     """A signed mesh query's answer, kept for the queries after it (see `kept_answer`): the
     point asked (mesh frame, m), its signed distance to the surface found there (m, < 0
-    inside) and the mesh asked (`Bodies.mesh_revision`; 0: nothing kept)."""
+    inside) and the bodies' revision it was asked of (`Bodies.revision`, at least 1 once a
+    mesh is set; 0: nothing kept)."""
 
     at: wp.vec3d
     distance: wp.float64
-    mesh_revision: int
+    revision: int
 
 
 @wp.func
@@ -131,7 +132,7 @@ def signed_gap(mesh: wp.uint64, p: wp.vec3d, search: wp.float64, revision: int):
         cl64 = wp.vec3d(wp.float64(cl[0]), wp.float64(cl[1]), wp.float64(cl[2]))
         gap.at = p
         gap.distance = wp.float64(mq.sign) * wp.length(cl64 - p)
-        gap.mesh_revision = revision
+        gap.revision = revision
     return cl64, gap
 
 
@@ -146,7 +147,7 @@ def kept_answer(kept: SurfaceGap, p: wp.vec3d, dist: wp.float64, revision: int,
     away from the hull, or on it, asks once in the many short steps in which it moves
     millimetres."""
     answer = int(-1)
-    if revision > 0 and kept.mesh_revision == revision:
+    if revision > 0 and kept.revision == revision:
         moved = wp.length(p - kept.at)
         s = kept.distance
         if wp.abs(s) + moved + MESH_SLACK_M <= dist:
@@ -163,12 +164,12 @@ def mesh_within(bodies: Bodies, p: wp.vec3d, dist: wp.float64, search: wp.float6
     inside the mesh with the surface within `search` (>= dist); a point deeper inside than
     `search` is not seen (as by the outline points' own queries, which search as far). The
     query is made only where `kept` does not settle it; returns the answer and what is kept."""
-    near = kept_answer(kept, p, dist, bodies.mesh_revision, bodies.mesh_sides_sound)
+    near = kept_answer(kept, p, dist, bodies.revision, bodies.mesh_sides_sound)
     gap = kept
     if near < 0:
         near = 0
-        cl, gap = signed_gap(bodies.mesh, p, search, bodies.mesh_revision)
-        if gap.mesh_revision > 0:
+        cl, gap = signed_gap(bodies.mesh, p, search, bodies.revision)
+        if gap.revision > 0:
             if gap.distance < F0 or wp.length(cl - p) <= dist:
                 near = 1
     return near, gap
@@ -276,11 +277,12 @@ def hold_store(n: int, device, found: bool, keep: bool = True) -> Holds:
     """Holds for n floes (the holds scratch, each step writes what it reads; not `found`: none
     held), with room to keep every floe's mesh queries (none kept yet; not `keep`: none ever)."""
     rows = n if found else 1
+    kept = max(n, 1) if keep else 1
     return struct_from(Holds, None, found=int(found), keep=int(keep),
                        mesh_near=wp.zeros(rows, dtype=wp.int32, device=device),
                        pen=wp.zeros((rows, SAMPLES), dtype=Penetration, device=device),
-                       centre_gap=wp.zeros(max(n, 1), dtype=SurfaceGap, device=device),
-                       point_gap=wp.zeros((max(n, 1), SAMPLES), dtype=SurfaceGap, device=device))
+                       centre_gap=wp.zeros(kept, dtype=SurfaceGap, device=device),
+                       point_gap=wp.zeros((kept, SAMPLES), dtype=SurfaceGap, device=device))
 
 
 @wp.func
@@ -312,11 +314,11 @@ def deepest_penetration(p: wp.vec3d, bodies: Bodies, mesh_near: int, search: wp.
             kept = SurfaceGap()
             if keep == 1:
                 kept = point_gap[i, k]
-            if kept_answer(kept, pl, F0, bodies.mesh_revision, bodies.mesh_sides_sound) != 0:
-                cl64, gap = signed_gap(bodies.mesh, pl, search, bodies.mesh_revision)
+            if kept_answer(kept, pl, F0, bodies.revision, bodies.mesh_sides_sound) != 0:
+                cl64, gap = signed_gap(bodies.mesh, pl, search, bodies.revision)
                 if keep == 1:
                     point_gap[i, k] = gap
-                if gap.mesh_revision > 0 and gap.distance < F0:
+                if gap.revision > 0 and gap.distance < F0:
                     d = -gap.distance
                     if d > r.depth:
                         r.depth = d

@@ -25,15 +25,15 @@ def answers(bodies: Bodies, p0: wp.array(dtype=wp.vec3d), p: wp.array(dtype=wp.v
     """At each pair: the kept query's answer at p (-1: unsettled), a new query's at p, and
     whether a new query at p finds p inside the mesh; for `dist` and for 0 (a point's hold)."""
     t = wp.tid()
-    cl, kept = signed_gap(bodies.mesh, p0[t], search, bodies.mesh_revision)
-    rev = bodies.mesh_revision
+    cl, kept = signed_gap(bodies.mesh, p0[t], search, bodies.revision)
+    rev = bodies.revision
     out[t, 0] = kept_answer(kept, p[t], dist, rev, bodies.mesh_sides_sound)
     fresh, unused = mesh_within(bodies, p[t], dist, search, SurfaceGap())
     out[t, 1] = fresh
     out[t, 2] = kept_answer(kept, p[t], wp.float64(0.0), rev, bodies.mesh_sides_sound)
-    cl_p, now = signed_gap(bodies.mesh, p[t], search, bodies.mesh_revision)
+    cl_p, now = signed_gap(bodies.mesh, p[t], search, bodies.revision)
     inside = int(0)
-    if now.mesh_revision > 0 and now.distance < wp.float64(0.0):
+    if now.revision > 0 and now.distance < wp.float64(0.0):
         inside = 1
     out[t, 3] = inside
 
@@ -93,5 +93,5 @@ def test_kept_queries_move_the_field_as_new_ones(device, multirate):
     assert int(kept.bodies.mesh_contacts.numpy().sum()) > 100     # the hull met the floes
     same_motion(kept, anew)
     for gaps in ("centre_gap", "point_gap"):                       # queries were kept
-        assert (getattr(kept.stepper._holds, gaps).numpy()["mesh_revision"] > 0).sum() > 3
-        assert not (getattr(anew.stepper._holds, gaps).numpy()["mesh_revision"] > 0).any()
+        assert (getattr(kept.stepper._holds, gaps).numpy()["revision"] > 0).sum() > 3
+        assert not (getattr(anew.stepper._holds, gaps).numpy()["revision"] > 0).any()
